@@ -1,0 +1,117 @@
+// The grooved reference plate: its exact height Ref(x, y) (the paper's eqs. 13-14 as
+// corrected in MODEL-NOTES.md) and a C1 smooth approximation for derivative-based solvers.
+//
+// Frame {R}: origin at the plate's centre, top surface Z_R = 0, Z_R out of the plate.
+// Round grooves run along both axes, every `pitch` mm: "x-grooves" have their axes parallel
+// to Y_R at x = k*pitch, "y-grooves" parallel to X_R at y = k*pitch. The central ones (k = 0)
+// have radius RC and depth HC, the others R and H. Groove k exists for
+// |k|*pitch + w <= half the plate's size (so none cuts an edge), w = sqrt(r^2 - (r-h)^2).
+//
+// For one groove of radius r, depth h, at distance d from its axis, the "circle height"
+//   c(d) = r - h - sqrt(r^2 - d^2)                          for d <= d_e
+//   c(d) = c_e + c'(d_e) (d - d_e)  (C1 linear extension)   for d >  d_e
+// where c(d_e) = c_e = kCircleExtension (2 mm) keeps the square root away from d = r.
+// c < 0 inside the groove, c >= 0 outside it. With cx = c of the nearest x-groove and cy of
+// the nearest y-groove:
+//   Ref(x, y)    = min(0, cx, cy)                                   (exact; deepest wins)
+//   Ref_b(x, y)  = smin_b(smin_b(cx, cy), 0)                         (smooth, blend width b)
+// smin_b(a, c) is the quadratic smooth minimum: exact when |a - c| >= b, C1 everywhere, and
+// min - b/4 <= smin_b <= min. Hence  Ref - b/2 <= Ref_b <= Ref  everywhere, and
+// Ref - b/4 <= Ref_b away from groove crossings; Ref_b = Ref where every |c| >= b, i.e. outside
+// a band of lateral width about b / slope (slopes 1.33 and 1.83) around each groove edge.
+// The nearest-groove switch half-way between grooves is discontinuous in c, but there c >=
+// c_e > 1.25 b, so Ref_b is unaffected as long as b <= kMaxBlendMm.
+#ifndef LPCAL_MODEL_PLATE_H_
+#define LPCAL_MODEL_PLATE_H_
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "model/scalar.h"
+
+namespace lpcal {
+
+constexpr double kCircleExtension = 2.0;  // mm, c_e above
+constexpr double kMaxBlendMm = 1.5;       // largest allowed blend width b
+
+struct PlateGeometry {
+  double length_x = 320.0;       // mm along X_R
+  double width_y = 240.0;        // mm along Y_R
+  double pitch = 25.0;           // D
+  double radius = 10.0;          // R
+  double depth = 4.0;            // H
+  double central_radius = 12.5;  // RC
+  double central_depth = 6.5;    // HC
+
+  // Empty if the geometry is usable, else what is wrong.
+  std::string Check() const;
+
+  double GrooveHalfWidth(bool central) const {
+    const double r = central ? central_radius : radius;
+    const double h = central ? central_depth : depth;
+    return std::sqrt(r * r - (r - h) * (r - h));
+  }
+  // Largest groove index along x (grooves at x = k*pitch, |k| <= MaxIndexX()).
+  int MaxIndexX() const { return MaxIndex(0.5 * length_x); }
+  int MaxIndexY() const { return MaxIndex(0.5 * width_y); }
+  bool Contains(double x, double y) const {
+    return std::abs(x) <= 0.5 * length_x && std::abs(y) <= 0.5 * width_y;
+  }
+
+ private:
+  int MaxIndex(double half) const {
+    if (half < GrooveHalfWidth(true)) return -1;
+    return std::max(0, static_cast<int>(std::floor((half - GrooveHalfWidth(false)) / pitch)));
+  }
+};
+
+// Circle height c of the groove nearest to coordinate a (x for x-grooves, y for y-grooves).
+template <typename T>
+T GrooveCircleHeight(const PlateGeometry& g, const T& a, int max_index) {
+  using std::sqrt;
+  if (max_index < 0) return T(kCircleExtension + 1e3);  // no groove along this axis
+  const long nearest = std::lround(ScalarValue(a) / g.pitch);
+  const int k = static_cast<int>(std::clamp<long>(nearest, -max_index, max_index));
+  const bool central = (k == 0);
+  const double r = central ? g.central_radius : g.radius;
+  const double h = central ? g.central_depth : g.depth;
+  const double root_e = r - h - kCircleExtension;  // sqrt(r^2 - d_e^2)
+  const double d_e = std::sqrt(r * r - root_e * root_e);
+  const T d = a - T(k * g.pitch);
+  if (ScalarValue(d) * ScalarValue(d) < d_e * d_e) {
+    return T(r - h) - sqrt(T(r * r) - d * d);
+  }
+  const T abs_d = ScalarValue(d) < 0.0 ? -d : d;  // |d| >= d_e > 0: smooth
+  return T(kCircleExtension) + (d_e / root_e) * (abs_d - T(d_e));
+}
+
+// Quadratic smooth minimum: exact for |a - b| >= blend, C1, within blend/4 below min(a, b).
+template <typename T>
+T SmoothMin(const T& a, const T& b, double blend) {
+  const double diff = ScalarValue(b) - ScalarValue(a);
+  if (diff >= blend) return a;
+  if (-diff >= blend) return b;
+  const T h = T(0.5) + T(0.5 / blend) * (b - a);  // in (0, 1)
+  return b + h * (a - b) - T(blend) * h * (T(1.0) - h);
+}
+
+// Ref_b(x, y); blend <= 0 gives the exact Ref.
+template <typename T>
+T PlateHeight(const PlateGeometry& g, const T& x, const T& y, double blend) {
+  const T cx = GrooveCircleHeight(g, x, g.MaxIndexX());
+  const T cy = GrooveCircleHeight(g, y, g.MaxIndexY());
+  if (blend <= 0.0) {
+    const T& m = ScalarValue(cx) < ScalarValue(cy) ? cx : cy;
+    return ScalarValue(m) < 0.0 ? m : T(0.0);
+  }
+  return SmoothMin(SmoothMin(cx, cy, blend), T(0.0), blend);
+}
+
+inline double ExactPlateHeight(const PlateGeometry& g, double x, double y) {
+  return PlateHeight<double>(g, x, y, 0.0);
+}
+
+}  // namespace lpcal
+
+#endif  // LPCAL_MODEL_PLATE_H_

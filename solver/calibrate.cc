@@ -1,0 +1,233 @@
+#include "solver/calibrate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include <ceres/iteration_callback.h>
+#include <ceres/manifold.h>
+#include <ceres/solver.h>
+#include <glog/logging.h>
+
+#include "solver/deviation.h"
+#include "solver/profile_cost.h"
+
+namespace lpcal {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// 1.4826 * median |e|: the noise level, robust to outliers and to points off the plate.
+double RobustSigma(std::vector<double> e) {
+  if (e.empty()) return 0.0;
+  for (double& x : e) x = std::abs(x);
+  const size_t mid = e.size() / 2;
+  std::nth_element(e.begin(), e.begin() + mid, e.end());
+  return 1.4826 * e[mid];
+}
+
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
+                   double blend, Clock::time_point t0, CalibrationResult* result,
+                   const IterationCallbackFn& fn)
+      : problem_(problem), options_(options), stage_(stage), blend_(blend), t0_(t0),
+        result_(result), fn_(fn) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    IterationRecord r;
+    r.stage = stage_;
+    r.iteration = summary.iteration;
+    r.blend_mm = blend_;
+    r.cost = summary.cost;
+    r.dev_mm = std::nan("");
+    if (options_.lm.dev_every_iteration) {
+      r.dev_mm = ExactDev(problem_->observations(), problem_->values(), options_).dev_mm;
+    }
+    r.seconds = SecondsSince(t0_);
+    result_->history.push_back(r);
+    if (fn_) fn_(r);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  CalibrationProblem* problem_;
+  const CalibrationOptions& options_;
+  const int stage_;
+  const double blend_;
+  const Clock::time_point t0_;
+  CalibrationResult* result_;
+  const IterationCallbackFn& fn_;
+};
+
+}  // namespace
+
+CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
+    : obs_(obs), options_(options), values_(options.values) {}
+
+std::unique_ptr<ceres::Problem> CalibrationProblem::Build(double blend, ceres::LossFunction* loss) {
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  auto problem = std::make_unique<ceres::Problem>(po);
+  for (const ProfileObservation& p : obs_.profiles) {
+    problem->AddResidualBlock(
+        new ProfileCost(options_.plate, p.base_from_flange, obs_.u.data() + p.begin,
+                        obs_.v.data() + p.begin, static_cast<int>(p.end - p.begin), blend),
+        loss, intrinsics(), hand_eye(), plate());
+  }
+  struct Block {
+    double* data;
+    int offset, size;
+  };
+  for (const Block& b : {Block{intrinsics(), kIntrinsicOffset, kNumIntrinsics},
+                         Block{hand_eye(), kHandEyeOffset, kPoseSize},
+                         Block{plate(), kPlateOffset, kPoseSize}}) {
+    std::vector<int> fixed;
+    for (int i = 0; i < b.size; ++i) {
+      if (!options_.optimize[b.offset + i]) fixed.push_back(i);
+    }
+    if (static_cast<int>(fixed.size()) == b.size) {
+      problem->SetParameterBlockConstant(b.data);
+    } else if (!fixed.empty()) {
+      problem->SetManifold(b.data, new ceres::SubsetManifold(b.size, fixed));
+    }
+  }
+  return problem;
+}
+
+CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& options,
+                            const IterationCallbackFn& on_iteration) {
+  const std::string error = options.Check();
+  CHECK(error.empty()) << error;
+  const Clock::time_point t0 = Clock::now();
+  CalibrationResult result;
+  result.method = "lm";
+  result.initial = options.values;
+  result.values = options.values;
+  result.optimized = options.optimize;
+  result.points_in_data = scans.NumPoints();
+
+  const Observations obs = BuildObservations(scans, options.clip, options.reduction);
+  result.points_used = obs.NumPoints();
+  result.profiles_used = obs.profiles.size();
+  int free_count = 0;
+  for (bool b : options.optimize) free_count += b ? 1 : 0;
+  if (obs.NumPoints() <= static_cast<size_t>(free_count)) {
+    result.warnings.push_back("only " + std::to_string(obs.NumPoints()) +
+                              " points are left after clipping and reduction, not enough for " +
+                              std::to_string(free_count) + " free parameters");
+    result.dev_mm = result.dev_initial_mm = std::nan("");
+    result.seconds_total = SecondsSince(t0);
+    return result;
+  }
+
+  const DevSummary dev0 = ExactDev(obs, options.values, options);
+  result.dev_initial_mm = dev0.dev_mm;
+  CalibrationProblem cp(obs, options);
+  result.seconds_setup = SecondsSince(t0);
+
+  const int threads = options.lm.threads > 0
+                          ? options.lm.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto& schedule = options.lm.blend_schedule_mm;
+  bool usable = true;
+  bool final_converged = false;
+  for (size_t s = 0; s < schedule.size() && usable; ++s) {
+    const Clock::time_point ts = Clock::now();
+    const double blend = schedule[s];
+    const bool last = (s + 1 == schedule.size());
+    StageRecord stage;
+    stage.blend_mm = blend;
+    std::unique_ptr<ceres::LossFunction> loss;
+    if (options.lm.loss == "huber") {
+      double scale = options.lm.huber_scale_mm;
+      if (scale <= 0.0) {
+        const double sigma =
+            RobustSigma(PlateResiduals(obs, cp.values(), options.plate, blend, threads));
+        scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
+      }
+      stage.huber_scale_mm = scale;
+      loss = std::make_unique<ceres::HuberLoss>(scale);
+    }
+    std::unique_ptr<ceres::Problem> problem = cp.Build(blend, loss.get());
+
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    so.num_threads = threads;
+    so.max_num_iterations = options.lm.max_iterations_per_stage;
+    so.function_tolerance =
+        last ? options.lm.function_tolerance : options.lm.early_stage_function_tolerance;
+    so.parameter_tolerance = options.lm.parameter_tolerance;
+    so.gradient_tolerance = options.lm.gradient_tolerance;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.update_state_every_iteration = true;
+    ProgressCallback callback(&cp, options, static_cast<int>(s), blend, t0, &result, on_iteration);
+    so.callbacks.push_back(&callback);
+
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, problem.get(), &summary);
+    stage.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    stage.termination = ceres::TerminationTypeToString(summary.termination_type);
+    result.iterations += std::max(0, stage.iterations);
+    if (!summary.IsSolutionUsable()) {
+      usable = false;
+      result.warnings.push_back("stage " + std::to_string(s) + " (blend " +
+                                std::to_string(blend) + " mm) failed: " + summary.message);
+    }
+    if (last) final_converged = summary.termination_type == ceres::CONVERGENCE;
+    if (last && summary.termination_type == ceres::NO_CONVERGENCE) {
+      result.warnings.push_back(
+          "Levenberg-Marquardt did not converge within " +
+          std::to_string(options.lm.max_iterations_per_stage) +
+          " iterations of the final stage; a parameter may be unobservable with this data "
+          "(fix it in the configuration) or the initial values are too far off");
+    }
+    stage.dev_mm = ExactDev(obs, cp.values(), options).dev_mm;
+    stage.seconds = SecondsSince(ts);
+    result.stages.push_back(stage);
+  }
+  result.seconds_solve = SecondsSince(t0) - result.seconds_setup;
+
+  result.values = cp.values();
+  const DevSummary dev = ExactDev(obs, result.values, options);
+  result.dev_mm = dev.dev_mm;
+  result.gate_mm = dev.gate_mm;
+  result.points_accepted = dev.accepted;
+  result.points_rejected = dev.rejected;
+  bool dev_ok = std::isfinite(dev.dev_mm) && dev.dev_mm <= options.dev_max_mm;
+  if (!dev_ok) {
+    std::ostringstream w;
+    w << "service warning: DEV " << dev.dev_mm << " mm is above DEV_max " << options.dev_max_mm
+      << " mm; check the robot's accuracy, clean the optics, check the image acquisition "
+         "settings or refocus camera and projector, and check the initial values";
+    result.warnings.push_back(w.str());
+  }
+  const double rejected_fraction =
+      dev.accepted + dev.rejected > 0
+          ? static_cast<double>(dev.rejected) / static_cast<double>(dev.accepted + dev.rejected)
+          : 1.0;
+  if (rejected_fraction > 0.05) {
+    std::ostringstream w;
+    w << "the outlier gate rejected " << 100.0 * rejected_fraction
+      << " % of the points (more than 5 %): the fit may be in a wrong minimum, or the scans "
+         "contain much that is not the plate (clip it)";
+    result.warnings.push_back(w.str());
+  }
+  result.converged = usable && final_converged && dev_ok;
+  result.seconds_total = SecondsSince(t0);
+  return result;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,97 @@
+// One-step calibration (the paper's section 4.3, with Ceres in place of Powell):
+// minimize sum_i rho(e_i^2) over the free parameters, e_i = Ref_b(X_R, Y_R) - Z_R of every
+// detected point (solver/profile_cost.h), rho = Huber, by Levenberg-Marquardt with dense
+// normal Cholesky, in stages of decreasing blend width b (calibration_options.h). Fixed
+// parameters are held by ceres::SubsetManifold (a whole block: constant). The result's DEV
+// is the paper's: exact plate, gated (solver/deviation.h).
+#ifndef LPCAL_SOLVER_CALIBRATE_H_
+#define LPCAL_SOLVER_CALIBRATE_H_
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+
+#include "model/parameters.h"
+#include "model/scan_set.h"
+#include "solver/calibration_options.h"
+#include "solver/observations.h"
+
+namespace lpcal {
+
+// The Ceres problem over one set of observations. Owns the parameter storage, laid out in
+// three blocks (intrinsics, flange_from_sensor, base_from_plate) of the ParamVector.
+class CalibrationProblem {
+ public:
+  CalibrationProblem(const Observations& obs, const CalibrationOptions& options);
+
+  // A problem at blend width `blend` with `loss` (not owned; may be null) on every block.
+  std::unique_ptr<ceres::Problem> Build(double blend, ceres::LossFunction* loss);
+
+  ParamVector values() const { return values_; }
+  void set_values(const ParamVector& v) { values_ = v; }
+  double* intrinsics() { return values_.data() + kIntrinsicOffset; }
+  double* hand_eye() { return values_.data() + kHandEyeOffset; }
+  double* plate() { return values_.data() + kPlateOffset; }
+  const Observations& observations() const { return obs_; }
+
+ private:
+  const Observations& obs_;
+  const CalibrationOptions& options_;
+  ParamVector values_;
+};
+
+struct IterationRecord {
+  int stage = 0;
+  int iteration = 0;  // within the stage
+  double blend_mm = 0.0;
+  double cost = 0.0;     // Ceres' robust cost
+  double dev_mm = 0.0;   // exact, gated, over the points used (NaN if not computed)
+  double seconds = 0.0;  // since the start of the calibration
+};
+
+struct StageRecord {
+  double blend_mm = 0.0;
+  double huber_scale_mm = 0.0;  // 0: no loss
+  int iterations = 0;
+  std::string termination;
+  double dev_mm = 0.0;
+  double seconds = 0.0;
+};
+
+struct CalibrationResult {
+  bool converged = false;
+  std::vector<std::string> warnings;
+  std::string method = "lm";
+  ParamVector initial{};
+  ParamVector values{};
+  ParamFlags optimized{};
+  double dev_mm = 0.0;          // exact plate, gated, final
+  double dev_initial_mm = 0.0;  // the same at the initial values
+  double gate_mm = 0.0;
+  size_t points_in_data = 0;
+  size_t points_used = 0;       // after clipping and reduction
+  size_t points_accepted = 0;   // by the final gate
+  size_t points_rejected = 0;
+  size_t profiles_used = 0;
+  int iterations = 0;           // all stages
+  std::vector<StageRecord> stages;
+  std::vector<IterationRecord> history;
+  double seconds_setup = 0.0;
+  double seconds_solve = 0.0;
+  double seconds_total = 0.0;
+};
+
+using IterationCallbackFn = std::function<void(const IterationRecord&)>;
+
+// options must pass Check() (CHECKed). Data problems (no point, no point on the plate, …)
+// end as a result with converged = false and a warning, never as a crash.
+CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& options,
+                            const IterationCallbackFn& on_iteration = {});
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_CALIBRATE_H_

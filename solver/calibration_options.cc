@@ -1,0 +1,61 @@
+#include "solver/calibration_options.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace lpcal {
+
+CalibrationOptions::CalibrationOptions() {
+  for (int i = 0; i < kNumParams; ++i) {
+    weight[i] = ParamTable()[i].weight;
+    ri[i] = ParamTable()[i].ri;
+  }
+}
+
+std::string CalibrationOptions::Check() const {
+  std::ostringstream err;
+  for (int i = 0; i < kNumParams; ++i) {
+    if (!std::isfinite(values[i])) err << "parameter " << ParamName(i) << " is not finite; ";
+    if (!(weight[i] > 0.0)) err << "parameter " << ParamName(i) << ": weight must be > 0; ";
+    if (!(ri[i] >= 0.0)) err << "parameter " << ParamName(i) << ": ri must be >= 0; ";
+  }
+  if (!(values[kF] > 0.0)) err << "f must be > 0 mm (is " << values[kF] << "); ";
+  if (!(values[kL] > 0.0)) err << "L must be > 0 mm (is " << values[kL] << "); ";
+  if (!(values[kAlpha] > 0.0 && values[kAlpha] < 90.0)) {
+    err << "alpha must lie in (0, 90) deg (is " << values[kAlpha] << "); ";
+  }
+  if (!(values[kDU] > 0.0) || !(values[kDV] > 0.0)) err << "dU and dV must be > 0 mm; ";
+  bool any_free = false;
+  for (bool b : optimize) any_free = any_free || b;
+  if (!any_free) err << "no parameter is marked optimize: nothing to calibrate; ";
+  const std::string plate_error = plate.Check();
+  if (!plate_error.empty()) err << plate_error;
+  if (!(gate.max_dz_mm > 0.0) || !(gate.max_dzf > 0.0)) err << "gate: max_dz_mm and max_dzf must be > 0; ";
+  if (clip.first_profiles < 0 || clip.last_profiles < 0 || clip.left_columns < 0 ||
+      clip.right_columns < 0) {
+    err << "clipping: counts must be >= 0; ";
+  }
+  if (reduction.dN < 1 || reduction.dM < 1) err << "reduction: dN and dM must be >= 1; ";
+  if (method != "lm" && method != "powell") err << "solver.method must be \"lm\" or \"powell\"; ";
+  if (lm.blend_schedule_mm.empty()) err << "solver.blend_schedule_mm is empty; ";
+  for (double b : lm.blend_schedule_mm) {
+    if (!(b > 0.0 && b <= kMaxBlendMm)) {
+      err << "solver.blend_schedule_mm: every width must lie in (0, " << kMaxBlendMm << "] mm; ";
+      break;
+    }
+  }
+  if (lm.loss != "huber" && lm.loss != "none") err << "solver.loss must be \"huber\" or \"none\"; ";
+  if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) || !(lm.huber_scale_mm >= 0.0)) {
+    err << "solver: Huber scale settings must be positive; ";
+  }
+  if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";
+  if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||
+      !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0)) {
+    err << "solver tolerances must be > 0; ";
+  }
+  if (lm.threads < 0) err << "solver.threads must be >= 0; ";
+  if (!(dev_max_mm > 0.0)) err << "dev_max_mm must be > 0; ";
+  return err.str();
+}
+
+}  // namespace lpcal

@@ -1,0 +1,81 @@
+// Everything a calibration run is told: initial values and which parameters are free, the
+// plate, the outlier gate, the paper's clipping and reduction, and the solver's settings.
+// The JSON form is the `lpcal-config/1` file (docs/formats.md); every field has the paper's
+// default, so a configuration may leave out any section.
+#ifndef LPCAL_SOLVER_CALIBRATION_OPTIONS_H_
+#define LPCAL_SOLVER_CALIBRATION_OPTIONS_H_
+
+#include <string>
+#include <vector>
+
+#include "model/parameters.h"
+#include "model/plate.h"
+
+namespace lpcal {
+
+// The paper's outlier gate (eq. 17): a point counts when |e| < min(max_dz, max_dzf * DEV).
+// Used for the reported DEV (exact plate), iterated with DEV to a fixed point.
+struct GateOptions {
+  double max_dz_mm = 1.0;
+  double max_dzf = 5.0;
+};
+
+// The paper's clipping: profiles dropped at the start and end of every scan, columns at the
+// left and right of every profile.
+struct ClipOptions {
+  int first_profiles = 0;
+  int last_profiles = 0;
+  int left_columns = 0;
+  int right_columns = 0;
+};
+
+// The paper's reduction: every dN-th column of a profile, every dM-th profile of a scan.
+struct ReductionOptions {
+  int dN = 1;
+  int dM = 1;
+};
+
+// Levenberg-Marquardt on the smooth plate, in stages of decreasing blend width.
+struct LmOptions {
+  // Blend width b of the smooth plate (model/plate.h) per stage, wide to fine. Wide stages
+  // let points that straddle a groove edge pull the fit without stalling on the kink; the
+  // last stage's b/4 bias touches only a band of ~b/1.33 mm at each edge.
+  std::vector<double> blend_schedule_mm = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003};
+  // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
+  // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at
+  // least huber_min_scale_mm. With Gaussian detection noise 3 sigma leaves >99 % of points in
+  // the quadratic zone (efficiency close to least squares) while gross outliers count linearly.
+  std::string loss = "huber";  // "huber" or "none"
+  double huber_scale_mm = 0.0;
+  double huber_auto_factor = 3.0;
+  double huber_min_scale_mm = 0.02;
+  int max_iterations_per_stage = 100;
+  double function_tolerance = 1e-10;  // relative cost change (final stage)
+  double parameter_tolerance = 1e-10;
+  double gradient_tolerance = 1e-14;
+  double early_stage_function_tolerance = 1e-6;
+  int threads = 0;  // 0: all cores
+  bool dev_every_iteration = true;  // exact DEV in the per-iteration log (one extra pass)
+};
+
+struct CalibrationOptions {
+  ParamVector values = DefaultParamValues();  // initial (or fixed) values
+  ParamFlags optimize = DefaultOptimizeFlags();
+  ParamVector weight{};  // the paper's eq. 15 weights (used by Powell)
+  ParamVector ri{};      // the paper's eq. 16 randomization intervals
+  PlateGeometry plate;
+  GateOptions gate;
+  ClipOptions clip;
+  ReductionOptions reduction;
+  std::string method = "lm";
+  LmOptions lm;
+  double dev_max_mm = 0.11;  // the paper's DEV_max: above it, the service warning
+
+  CalibrationOptions();
+  // Empty if usable; else every problem, separated by "; ".
+  std::string Check() const;
+};
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_CALIBRATION_OPTIONS_H_

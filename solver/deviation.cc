@@ -1,0 +1,61 @@
+#include "solver/deviation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/transform_chain.h"
+
+namespace lpcal {
+
+std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& params,
+                                   const PlateGeometry& plate, double blend, int threads) {
+  std::vector<double> e(obs.NumPoints());
+  const double* intr = params.data() + kIntrinsicOffset;
+  const double* he = params.data() + kHandEyeOffset;
+  const double* pl = params.data() + kPlateOffset;
+  ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      const ProfileObservation& po = obs.profiles[k];
+      const Rigid3<double> plate_from_sensor = PlateFromSensor(he, pl, po.base_from_flange);
+      for (uint32_t i = po.begin; i < po.end; ++i) {
+        double p[3];
+        SensorPointFromPixel<double>(intr, obs.u[i], obs.v[i], p);
+        Apply(plate_from_sensor, p, p);
+        e[i] = PlateDeviation(plate, p, blend);
+      }
+    }
+  });
+  return e;
+}
+
+DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate) {
+  DevSummary out;
+  double threshold = gate.max_dz_mm;
+  size_t previous = static_cast<size_t>(-1);
+  for (int it = 0; it < 100; ++it) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (double e : residuals) {
+      if (std::abs(e) < threshold) {
+        sum += e * e;
+        ++n;
+      }
+    }
+    out.accepted = n;
+    out.rejected = residuals.size() - n;
+    out.gate_mm = threshold;
+    out.dev_mm = n > 0 ? std::sqrt(sum / n) : std::nan("");
+    if (n == 0 || n == previous) break;
+    previous = n;
+    threshold = std::min(gate.max_dz_mm, gate.max_dzf * out.dev_mm);
+  }
+  return out;
+}
+
+DevSummary ExactDev(const Observations& obs, const ParamVector& params,
+                    const CalibrationOptions& options) {
+  return GatedDev(PlateResiduals(obs, params, options.plate, 0.0, options.lm.threads),
+                  options.gate);
+}
+
+}  // namespace lpcal

@@ -1,0 +1,35 @@
+// The paper's merit function DEV (eq. 12) with its outlier gate (eq. 17):
+//   e_i = Ref(X_R,i, Y_R,i) - Z_R,i  (exact plate unless a blend width is given)
+//   DEV = sqrt(mean over accepted i of e_i^2),   accepted: |e_i| < min(max_dz, max_dzf * DEV)
+// The gate and DEV are iterated to a fixed point starting from the absolute gate max_dz.
+#ifndef LPCAL_SOLVER_DEVIATION_H_
+#define LPCAL_SOLVER_DEVIATION_H_
+
+#include <vector>
+
+#include "model/parameters.h"
+#include "solver/calibration_options.h"
+#include "solver/observations.h"
+
+namespace lpcal {
+
+// e_i for every observation, in observation order (deterministic for any thread count).
+std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& params,
+                                   const PlateGeometry& plate, double blend, int threads);
+
+struct DevSummary {
+  double dev_mm = 0.0;
+  double gate_mm = 0.0;  // the final threshold
+  size_t accepted = 0;
+  size_t rejected = 0;
+};
+
+DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate);
+
+// Convenience: the exact-plate DEV of `params` over `obs`.
+DevSummary ExactDev(const Observations& obs, const ParamVector& params,
+                    const CalibrationOptions& options);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_DEVIATION_H_

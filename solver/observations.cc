@@ -1,0 +1,57 @@
+#include "solver/observations.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include <glog/logging.h>
+
+namespace lpcal {
+
+Observations BuildObservations(const ScanSet& scans, const ClipOptions& clip,
+                               const ReductionOptions& reduction) {
+  CHECK_GE(reduction.dN, 1);
+  CHECK_GE(reduction.dM, 1);
+  Observations obs;
+  const int W = scans.width;
+  const int u_begin = clip.left_columns, u_end = W - clip.right_columns;
+  for (size_t s = 0; s < scans.scans.size(); ++s) {
+    const Scan& scan = scans.scans[s];
+    const int n = static_cast<int>(scan.NumProfiles());
+    const int p_begin = clip.first_profiles, p_end = n - clip.last_profiles;
+    for (int i = p_begin; i < p_end; i += reduction.dM) {
+      ProfileObservation po;
+      po.base_from_flange = RigidFromPose(scan.poses[i].data());
+      po.begin = static_cast<uint32_t>(obs.u.size());
+      po.scan = static_cast<int>(s);
+      po.profile = i;
+      const double* row = scan.Profile(i, W);
+      for (int u = u_begin; u < u_end; u += reduction.dN) {
+        if (std::isnan(row[u])) continue;
+        obs.u.push_back(static_cast<uint16_t>(u));
+        obs.v.push_back(row[u]);
+      }
+      po.end = static_cast<uint32_t>(obs.u.size());
+      if (po.end > po.begin) obs.profiles.push_back(po);
+    }
+  }
+  return obs;
+}
+
+void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn) {
+  constexpr size_t kChunk = 64;
+  const size_t chunks = (n + kChunk - 1) / kChunk;
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(1, chunks)));
+  std::atomic<size_t> next{0};
+  auto worker = [&]() {
+    for (size_t c = next++; c < chunks; c = next++) fn(c * kChunk, std::min(n, (c + 1) * kChunk));
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace lpcal

@@ -1,0 +1,39 @@
+// The detected points a calibration uses, flattened: the paper's clipping and ΔN x ΔM
+// reduction applied, one entry per profile with its robot pose (base_from_flange).
+#ifndef LPCAL_SOLVER_OBSERVATIONS_H_
+#define LPCAL_SOLVER_OBSERVATIONS_H_
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "model/pose.h"
+#include "model/scan_set.h"
+#include "solver/calibration_options.h"
+
+namespace lpcal {
+
+struct ProfileObservation {
+  Rigid3<double> base_from_flange;
+  uint32_t begin = 0, end = 0;  // range in Observations::u / v
+  int scan = 0;
+  int profile = 0;  // index within its scan
+};
+
+struct Observations {
+  std::vector<uint16_t> u;
+  std::vector<double> v;
+  std::vector<ProfileObservation> profiles;  // only profiles with at least one point
+  size_t NumPoints() const { return u.size(); }
+};
+
+Observations BuildObservations(const ScanSet& scans, const ClipOptions& clip,
+                               const ReductionOptions& reduction);
+
+// Runs fn(begin, end) over [0, n) in fixed chunks on `threads` threads (0: all cores).
+// The chunking does not depend on the thread count, so per-chunk results are deterministic.
+void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_OBSERVATIONS_H_

@@ -1,0 +1,48 @@
+// The residual of one detected point, written once with templates (the reference form):
+//
+//   e(intrinsics, flange_from_sensor, base_from_plate) = Ref_b(X_R, Y_R) - Z_R
+//   P_R = base_from_plate^-1 * base_from_flange * flange_from_sensor * P_S(u, v)
+//
+// Parameter blocks: intrinsics [12], flange_from_sensor [6] (X_SZ..RZ_SZ), base_from_plate
+// [6] (X_BR..RZ_BR); residual [1] in mm. ProfileCost evaluates the same function for a whole
+// profile at once and is tested against this functor.
+#ifndef LPCAL_SOLVER_POINT_RESIDUAL_H_
+#define LPCAL_SOLVER_POINT_RESIDUAL_H_
+
+#include <ceres/autodiff_cost_function.h>
+
+#include "model/parameters.h"
+#include "model/transform_chain.h"
+
+namespace lpcal {
+
+struct PointResidual {
+  PointResidual(const PlateGeometry& plate, const Rigid3<double>& base_from_flange, double u,
+                double v, double blend)
+      : plate(plate), base_from_flange(base_from_flange), u(u), v(v), blend(blend) {}
+
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* flange_from_sensor, const T* base_from_plate,
+                  T* residual) const {
+    T point_in_plate[3];
+    PlatePointFromPixel(intrinsics, flange_from_sensor, base_from_plate, base_from_flange, T(u),
+                        T(v), point_in_plate);
+    residual[0] = PlateDeviation(plate, point_in_plate, blend);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const PlateGeometry& plate,
+                                     const Rigid3<double>& base_from_flange, double u, double v,
+                                     double blend) {
+    return new ceres::AutoDiffCostFunction<PointResidual, 1, kNumIntrinsics, kPoseSize, kPoseSize>(
+        new PointResidual(plate, base_from_flange, u, v, blend));
+  }
+
+  const PlateGeometry plate;
+  const Rigid3<double> base_from_flange;
+  const double u, v, blend;
+};
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_POINT_RESIDUAL_H_

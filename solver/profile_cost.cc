@@ -1,0 +1,91 @@
+#include "solver/profile_cost.h"
+
+#include <ceres/jet.h>
+
+#include "model/parameters.h"
+#include "model/transform_chain.h"
+
+namespace lpcal {
+
+ProfileCost::ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange,
+                         const uint16_t* u, const double* v, int num_points, double blend)
+    : plate_(plate), base_from_flange_(base_from_flange), u_(u), v_(v), n_(num_points),
+      blend_(blend) {
+  set_num_residuals(num_points);
+  mutable_parameter_block_sizes()->assign({kNumIntrinsics, kPoseSize, kPoseSize});
+}
+
+bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
+                           double** jacobians) const {
+  const double* intrinsics = parameters[0];
+  const double* flange_from_sensor = parameters[1];
+  const double* base_from_plate = parameters[2];
+  const bool want_j = jacobians != nullptr && (jacobians[0] || jacobians[1] || jacobians[2]);
+
+  if (!want_j) {
+    const Rigid3<double> plate_from_sensor =
+        PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
+    for (int i = 0; i < n_; ++i) {
+      double p[3];
+      SensorPointFromPixel<double>(intrinsics, u_[i], v_[i], p);
+      Apply(plate_from_sensor, p, p);
+      residuals[i] = PlateDeviation(plate_, p, blend_);
+    }
+    return true;
+  }
+
+  // plate_from_sensor with derivatives over the 12 pose numbers (hand-eye 0..5, plate 6..11).
+  using JP = ceres::Jet<double, 2 * kPoseSize>;
+  JP he[kPoseSize], pl[kPoseSize];
+  for (int k = 0; k < kPoseSize; ++k) {
+    he[k] = JP(flange_from_sensor[k], k);
+    pl[k] = JP(base_from_plate[k], kPoseSize + k);
+  }
+  const Rigid3<JP> T = PlateFromSensor(he, pl, base_from_flange_);
+  Rigid3<double> Tv;
+  for (int k = 0; k < 9; ++k) Tv.R[k] = T.R[k].a;
+  for (int k = 0; k < 3; ++k) Tv.t[k] = T.t[k].a;
+
+  using JI = ceres::Jet<double, kNumIntrinsics>;
+  JI intr[kNumIntrinsics];
+  for (int k = 0; k < kNumIntrinsics; ++k) intr[k] = JI(intrinsics[k], k);
+
+  using J2 = ceres::Jet<double, 2>;
+  for (int i = 0; i < n_; ++i) {
+    JI ps[3];
+    SensorPointFromPixel(intr, JI(u_[i]), JI(v_[i]), ps);
+    const double psv[3] = {ps[0].a, ps[1].a, ps[2].a};
+    double pr[3];
+    Apply(Tv, psv, pr);
+    const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), blend_);
+    residuals[i] = ref.a - pr[2];
+    const double w[3] = {ref.v[0], ref.v[1], -1.0};
+    if (jacobians[0]) {
+      double wr[3];  // w^T R
+      for (int j = 0; j < 3; ++j) wr[j] = w[0] * Tv.R[j] + w[1] * Tv.R[3 + j] + w[2] * Tv.R[6 + j];
+      double* row = jacobians[0] + static_cast<size_t>(i) * kNumIntrinsics;
+      for (int c = 0; c < kNumIntrinsics; ++c) {
+        row[c] = wr[0] * ps[0].v[c] + wr[1] * ps[1].v[c] + wr[2] * ps[2].v[c];
+      }
+    }
+    if (jacobians[1] || jacobians[2]) {
+      Eigen::Matrix<double, 2 * kPoseSize, 1> g = Eigen::Matrix<double, 2 * kPoseSize, 1>::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const auto d = T.R[3 * k].v * psv[0] + T.R[3 * k + 1].v * psv[1] +
+                       T.R[3 * k + 2].v * psv[2] + T.t[k].v;
+        g += w[k] * d;
+      }
+      if (jacobians[1]) {
+        double* row = jacobians[1] + static_cast<size_t>(i) * kPoseSize;
+        for (int c = 0; c < kPoseSize; ++c) row[c] = g[c];
+      }
+      if (jacobians[2]) {
+        double* row = jacobians[2] + static_cast<size_t>(i) * kPoseSize;
+        for (int c = 0; c < kPoseSize; ++c) row[c] = g[kPoseSize + c];
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,149 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "model/parameters.h"
+#include "model/pose.h"
+#include "model/profilometer.h"
+#include "model/transform_chain.h"
+
+namespace lpcal {
+namespace {
+
+TEST(PoseTest, HandComputedRotation) {
+  // Rz(90) Ry(0) Rx(0): x -> y.
+  const double pose[6] = {1, 2, 3, 0, 0, 90};
+  const Rigid3<double> T = RigidFromPose(pose);
+  const double p[3] = {1, 0, 0};
+  double q[3];
+  Apply(T, p, q);
+  EXPECT_NEAR(q[0], 1.0, 1e-15);
+  EXPECT_NEAR(q[1], 3.0, 1e-15);
+  EXPECT_NEAR(q[2], 3.0, 1e-15);
+  // Fixed axes: Rz(90) * Rx(90) maps y -> z (by Rx) then z stays z.
+  const double pose2[6] = {0, 0, 0, 90, 0, 90};
+  const Rigid3<double> T2 = RigidFromPose(pose2);
+  const double y[3] = {0, 1, 0};
+  Apply(T2, y, q);
+  EXPECT_NEAR(q[0], 0.0, 1e-15);
+  EXPECT_NEAR(q[1], 0.0, 1e-15);
+  EXPECT_NEAR(q[2], 1.0, 1e-15);
+  // x by Rx stays x, then Rz(90) makes it y.
+  const double x[3] = {1, 0, 0};
+  Apply(T2, x, q);
+  EXPECT_NEAR(q[1], 1.0, 1e-15);
+}
+
+TEST(PoseTest, PoseRoundTripAndInverse) {
+  const double pose[6] = {112.64, 5.81, 220.5, 4.169, -14.879, -135.043};
+  const Rigid3<double> T = RigidFromPose(pose);
+  double back[6];
+  PoseFromRigid(T, back);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(back[i], pose[i], 1e-12);
+  const Rigid3<double> I = Compose(T, Inverse(T));
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(I.R[i], (i % 4 == 0) ? 1.0 : 0.0, 1e-15);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(I.t[i], 0.0, 1e-12);
+}
+
+// Hand-computed nominal values of the intrinsic chain at the paper's fitted values.
+TEST(ProfilometerTest, PrincipalPointMapsToSensorOrigin) {
+  ParamVector p = DefaultParamValues();
+  p[kF] = 8.387;
+  p[kAlpha] = 12.079;
+  p[kL] = 29.878;
+  p[kCU] = 329.0;
+  p[kCV] = 247.0;
+  double ps[3];
+  SensorPointFromPixel<double>(p.data(), 329.0, 247.0, ps);
+  // u = cU, v = cV: x = y = 0, Z_C = L / tan(alpha) = 139.6 mm: the origin of {S}.
+  EXPECT_NEAR(ps[0], 0.0, 1e-12);
+  EXPECT_NEAR(ps[1], 0.0, 1e-12);
+  EXPECT_NEAR(ps[2], 0.0, 1e-12);
+  EXPECT_NEAR(p[kL] / std::tan(p[kAlpha] * kDegToRad), 139.6, 0.05);
+}
+
+TEST(ProfilometerTest, HandComputedPoint) {
+  ParamVector p = DefaultParamValues();
+  p[kF] = 8.0;
+  p[kCU] = 329.0;
+  p[kCV] = 247.0;
+  p[kAlpha] = 45.0;  // tan = 1
+  p[kL] = 100.0;
+  p[kTheta] = 0.0;
+  p[kK1] = p[kK2] = p[kP1] = p[kP2] = 0.0;
+  p[kDU] = p[kDV] = 0.008;  // dU / f = 0.001
+  // u = 429, v = 147: x = 0.1, y = -0.1; u_N = -0.1, v_N = 0.1.
+  // Z_C = 100 / 1.1 = 90.909..., X_C = 9.0909..., Y_C = 9.0909...
+  // P' = (X_C, Y_C, Z_C - 100); Ry(45): X_S = (X_C + Z_C - 100)/sqrt2 = 0,
+  // Z_S = (-X_C + Z_C - 100)/sqrt2 = -18.1818.../sqrt2.
+  double ps[3];
+  SensorPointFromPixel<double>(p.data(), 429.0, 147.0, ps);
+  const double zc = 100.0 / 1.1;
+  EXPECT_NEAR(ps[0], 0.0, 1e-12);
+  EXPECT_NEAR(ps[1], 0.1 * zc, 1e-12);
+  EXPECT_NEAR(ps[2], (-0.1 * zc + zc - 100.0) / std::sqrt(2.0), 1e-12);
+  // theta = 90 deg turns X_S into Y_S: (X, Y) -> (-Y, X).
+  p[kTheta] = 90.0;
+  double pt[3];
+  SensorPointFromPixel<double>(p.data(), 429.0, 147.0, pt);
+  EXPECT_NEAR(pt[0], -ps[1], 1e-12);
+  EXPECT_NEAR(pt[1], ps[0], 1e-12);
+  EXPECT_NEAR(pt[2], ps[2], 1e-12);
+}
+
+TEST(ProfilometerTest, DistortionHandComputed) {
+  ParamVector p = DefaultParamValues();
+  p[kK1] = 0.1;
+  p[kK2] = -1.0;
+  p[kP1] = 0.01;
+  p[kP2] = -0.02;
+  const double x = 0.2, y = -0.1, r2 = 0.05;
+  double xu, yu;
+  CorrectDistortion<double>(p.data(), x, y, &xu, &yu);
+  const double radial = 1.0 + 0.1 * r2 - 1.0 * r2 * r2;  // 1.0025
+  EXPECT_NEAR(xu, x * radial + 0.01 * (r2 + 2 * x * x) + 2 * -0.02 * x * y, 1e-15);
+  EXPECT_NEAR(yu, y * radial + 2 * 0.01 * x * y + -0.02 * (r2 + 2 * y * y), 1e-15);
+  EXPECT_NEAR(xu, 0.2005 + 0.0013 + 0.0008, 1e-15);
+}
+
+// MODEL-NOTES: with theta = 0 every point has X_S = 0 exactly, for any pixel and distortion.
+TEST(ProfilometerTest, ThetaZeroGivesPlanarProfile) {
+  ParamVector p = DefaultParamValues();
+  p[kK1] = 0.07;
+  p[kP2] = -0.01;
+  for (double u : {0.0, 100.5, 329.0, 658.0}) {
+    for (double v : {0.0, 200.25, 493.0}) {
+      double ps[3];
+      SensorPointFromPixel<double>(p.data(), u, v, ps);
+      EXPECT_NEAR(ps[0], 0.0, 1e-12) << u << " " << v;
+    }
+  }
+}
+
+TEST(ProfilometerTest, SensorFromCameraMatchesChain) {
+  // The camera centre, pushed through the chain's camera -> sensor map, and the ray of a
+  // pixel must meet the point that the chain returns.
+  const ParamVector p = DefaultParamValues();
+  const Rigid3<double> s_from_c = SensorFromCamera(p.data());
+  double ps[3];
+  SensorPointFromPixel<double>(p.data(), 100.0, 300.0, ps);
+  // Point back into {C}: it must satisfy the laser plane X_C + Z_C tan(a) = L.
+  const Rigid3<double> c_from_s = Inverse(s_from_c);
+  double pc[3];
+  Apply(c_from_s, ps, pc);
+  EXPECT_NEAR(pc[0] + pc[2] * std::tan(p[kAlpha] * kDegToRad), p[kL], 1e-10);
+  // and project to the pixel's corrected normalized coordinates: x_ud = Y_C/Z_C.
+  const double x = (100.0 - p[kCU]) * p[kDU] / p[kF];
+  EXPECT_NEAR(pc[1] / pc[2], x, 1e-12);
+}
+
+TEST(ParametersTest, NamesAndNearest) {
+  EXPECT_EQ(FindParam("RZ_SZ").value(), kRZSZ);
+  EXPECT_FALSE(FindParam("rz_sz").has_value());
+  EXPECT_EQ(NearestParamName("rz_sz"), "RZ_SZ");
+  EXPECT_EQ(NearestParamName("alfa"), "alpha");
+  EXPECT_EQ(std::string(ParamName(kXBR)), "X_BR");
+}
+
+}  // namespace
+}  // namespace lpcal

@@ -1,0 +1,89 @@
+#include "model/plate.h"
+
+#include <cmath>
+#include <random>
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+namespace lpcal {
+namespace {
+
+const PlateGeometry kPlate;
+
+TEST(PlateTest, GrooveLayout) {
+  EXPECT_EQ(kPlate.MaxIndexX(), 6);  // x = 0, +-25 ... +-150
+  EXPECT_EQ(kPlate.MaxIndexY(), 4);  // y = 0, +-25 ... +-100 (no phantom at +-125)
+  EXPECT_NEAR(kPlate.GrooveHalfWidth(false), 8.0, 1e-12);
+  EXPECT_NEAR(kPlate.GrooveHalfWidth(true), 10.965856099730654, 1e-12);
+  EXPECT_TRUE(kPlate.Check().empty());
+}
+
+// Ref at hand-computed points (MODEL-NOTES eqs. 13-14 as corrected).
+TEST(PlateTest, ExactHeightAtKnownPoints) {
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 12.5), 0.0);     // between grooves
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 0.0, 12.5), -6.5);     // central groove bottom
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 25.0, 12.5), -4.0);    // small groove bottom
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, -25.0, 12.5), -4.0);   // both halves of a groove
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 0.0), -6.5);     // central y-groove
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 0.0, 0.0), -6.5);      // crossing: deepest wins
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 25.0, 0.0), -6.5);
+  // d = 6 from a small groove: 10 - 4 - sqrt(100 - 36) = -2.
+  EXPECT_NEAR(ExactPlateHeight(kPlate, 31.0, 12.5), -2.0, 1e-14);
+  EXPECT_NEAR(ExactPlateHeight(kPlate, 12.5, -106.0), -2.0, 1e-14);
+  // The y-groove at 125 does not exist: flat there.
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 118.0), 0.0);
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 125.0), 0.0);
+  // The x-groove at 150 exists.
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 150.0, 12.5), -4.0);
+  // Edge: d = w exactly gives 0.
+  EXPECT_NEAR(ExactPlateHeight(kPlate, 33.0, 12.5), 0.0, 1e-14);
+}
+
+// The smooth plate lies within [Ref - b/2, Ref] and equals Ref far from any edge; the
+// largest deviation found on a dense sweep is printed per width (docs/model.md).
+TEST(PlateTest, SmoothDeviationBoundAtEachWidth) {
+  for (double b : {1.5, 1.0, 0.3, 0.1, 0.03, 0.01, 0.003}) {
+    double worst = 0.0, worst_single = 0.0;
+    for (double x = -165.0; x <= 165.0; x += 0.0137) {
+      for (double y : {12.5, 0.0, 3.1, 8.0, 25.0, 33.0, 96.0}) {
+        const double exact = ExactPlateHeight(kPlate, x, y);
+        const double smooth = PlateHeight(kPlate, x, y, b);
+        ASSERT_LE(smooth, exact + 1e-12) << x << " " << y;
+        worst = std::max(worst, exact - smooth);
+        if (y == 12.5) worst_single = std::max(worst_single, exact - smooth);
+      }
+    }
+    EXPECT_LE(worst, 0.5 * b + 1e-12);
+    EXPECT_LE(worst_single, 0.25 * b + 1e-12);
+    EXPECT_GT(worst_single, 0.2 * b);  // the bound is reached near the edges
+    std::printf("blend %.3f mm: largest deviation %.4f mm (single groove %.4f mm)\n", b, worst,
+                worst_single);
+  }
+  // Far from every edge the smooth plate is exact.
+  EXPECT_DOUBLE_EQ(PlateHeight(kPlate, 12.5, 12.5, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(PlateHeight(kPlate, 25.0, 12.5, 1.0), -4.0);
+}
+
+// C1: the gradient is continuous. Central differences of the smooth plate agree with its
+// autodiff gradient, and the gradient changes little over a tiny step across blend zones.
+TEST(PlateTest, SmoothIsC1) {
+  using J = ceres::Jet<double, 2>;
+  const double b = 0.3;
+  double worst_jump = 0.0;
+  for (double x = 20.0; x <= 45.0; x += 0.001) {
+    const double y = 0.5 * x - 3.0;  // crosses x- and y-grooves and their crossings
+    const J a = PlateHeight(kPlate, J(x, 0), J(y, 1), b);
+    const J c = PlateHeight(kPlate, J(x + 1e-7, 0), J(y + 0.5e-7, 1), b);
+    worst_jump = std::max(worst_jump, std::abs(a.v[0] - c.v[0]) + std::abs(a.v[1] - c.v[1]));
+    const double h = 1e-6;
+    const double dx = (PlateHeight(kPlate, x + h, y, b) - PlateHeight(kPlate, x - h, y, b)) / (2 * h);
+    EXPECT_NEAR(a.v[0], dx, 1e-4) << x;
+  }
+  // Curvature is at most ~1/b times the slope change (~2): a 1e-7 step moves the gradient by
+  // well under 1e-4 unless it jumps.
+  EXPECT_LT(worst_jump, 1e-4);
+}
+
+}  // namespace
+}  // namespace lpcal
