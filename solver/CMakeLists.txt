@@ -1,5 +1,5 @@
 add_library(lpcal_solver calibration_options.cc observations.cc deviation.cc profile_cost.cc
-                         calibrate.cc)
+                         calibrate.cc reconstruct.cc)
 add_library(lpcal::solver ALIAS lpcal_solver)
 set_target_properties(lpcal_solver PROPERTIES EXPORT_NAME solver)
 target_link_libraries(lpcal_solver PUBLIC lpcal_model Ceres::ceres glog::glog
@@ -7,5 +7,5 @@ target_link_libraries(lpcal_solver PUBLIC lpcal_model Ceres::ceres glog::glog
 install(TARGETS lpcal_solver EXPORT lpcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES calibrate.h calibration_options.h deviation.h observations.h point_residual.h
-              profile_cost.h
+              profile_cost.h reconstruct.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpcal/solver)

@@ -1,0 +1,33 @@
+// Reader and writer of `lpcal-config/1`, and of the parameter part of `lpcal-result/1`
+// wherever a configuration is read (docs/formats.md).
+#ifndef LPCAL_IO_CONFIG_IO_H_
+#define LPCAL_IO_CONFIG_IO_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "solver/calibration_options.h"
+
+namespace lpcal {
+
+constexpr const char* kConfigFormat = "lpcal-config/1";
+constexpr const char* kResultFormat = "lpcal-result/1";
+
+// A configuration, or a result file (its parameters read as initial values, its recorded
+// configuration, if any, as the settings). Throws InputError; the options pass Check().
+CalibrationOptions ReadConfig(const std::string& path);
+CalibrationOptions ParseConfig(const nlohmann::ordered_json& j, const std::string& name);
+
+// Only the parameter values of a configuration or result file (for --truth, --calibration).
+ParamVector ReadParameterValues(const std::string& path);
+
+// The full configuration, defaults included.
+nlohmann::ordered_json ConfigToJson(const CalibrationOptions& options);
+
+// Reads a whole JSON file (throws InputError naming the file and the parse error).
+nlohmann::ordered_json ReadJsonFile(const std::string& path);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_IO_CONFIG_IO_H_

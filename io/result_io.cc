@@ -1,0 +1,97 @@
+#include "io/result_io.h"
+
+#include <cmath>
+
+#include "io/atomic_file.h"
+#include "io/config_io.h"
+
+#ifndef LPCAL_VERSION
+#define LPCAL_VERSION "unknown"
+#endif
+#ifndef LPCAL_GIT_REVISION
+#define LPCAL_GIT_REVISION "unknown"
+#endif
+
+namespace lpcal {
+
+using ojson = nlohmann::ordered_json;
+
+const char* LpcalVersion() { return LPCAL_VERSION; }
+const char* LpcalGitRevision() { return LPCAL_GIT_REVISION; }
+
+namespace {
+ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+}  // namespace
+
+ojson ParametersResultJson(const ParamVector& values, const ParamFlags& optimized, double dev_mm) {
+  ojson j;
+  j["format"] = kResultFormat;
+  j["status"] = {{"converged", true}, {"warnings", ojson::array()}};
+  j["dev_mm"] = NumberOrNull(dev_mm);
+  ojson params = ojson::object();
+  for (int i = 0; i < kNumParams; ++i) {
+    params[ParamName(i)] = {{"value", values[i]}, {"std", nullptr}, {"optimized", optimized[i]},
+                            {"unit", ParamTable()[i].unit}};
+  }
+  j["parameters"] = params;
+  return j;
+}
+
+ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options,
+                   const Provenance& provenance) {
+  ojson j;
+  j["format"] = kResultFormat;
+  j["status"] = {{"converged", r.converged}, {"warnings", r.warnings}};
+  j["dev_mm"] = NumberOrNull(r.dev_mm);
+  j["dev_initial_mm"] = NumberOrNull(r.dev_initial_mm);
+  ojson params = ojson::object();
+  for (int i = 0; i < kNumParams; ++i) {
+    params[ParamName(i)] = {{"value", r.values[i]},
+                            {"std", nullptr},
+                            {"optimized", r.optimized[i]},
+                            {"initial", r.initial[i]},
+                            {"unit", ParamTable()[i].unit}};
+  }
+  j["parameters"] = params;
+  j["points"] = {{"in_data", r.points_in_data},   {"used", r.points_used},
+                 {"accepted", r.points_accepted}, {"rejected", r.points_rejected},
+                 {"gate_mm", NumberOrNull(r.gate_mm)}, {"profiles_used", r.profiles_used}};
+  ojson stages = ojson::array();
+  for (const StageRecord& s : r.stages) {
+    stages.push_back({{"blend_mm", s.blend_mm},
+                      {"huber_scale_mm", s.huber_scale_mm},
+                      {"iterations", s.iterations},
+                      {"termination", s.termination},
+                      {"dev_mm", NumberOrNull(s.dev_mm)}});
+  }
+  j["solver"] = {{"method", r.method}, {"iterations", r.iterations}, {"stages", stages}};
+  ojson history = ojson::array();
+  for (const IterationRecord& h : r.history) {
+    history.push_back({{"stage", h.stage},
+                       {"iteration", h.iteration},
+                       {"blend_mm", h.blend_mm},
+                       {"cost", h.cost},
+                       {"dev_mm", NumberOrNull(h.dev_mm)}});
+  }
+  j["history"] = history;
+  j["configuration"] = ConfigToJson(options);
+  j["provenance"] = {{"lpcal_version", LpcalVersion()},
+                     {"git_revision", LpcalGitRevision()},
+                     {"scans", provenance.scans_path},
+                     {"config", provenance.config_path},
+                     {"command", provenance.command}};
+  ojson per_iteration = ojson::array();
+  for (const IterationRecord& h : r.history) per_iteration.push_back(h.seconds);
+  j["timing"] = {{"setup_s", r.seconds_setup},
+                 {"solve_s", r.seconds_solve},
+                 {"total_s", r.seconds_total},
+                 {"iteration_end_s", per_iteration}};
+  return j;
+}
+
+void WriteJsonFile(const ojson& j, const std::string& path) {
+  const std::string text = j.dump(2) + "\n";
+  WriteFileAtomically(path, [&](std::ostream& out) { out << text; });
+}
+
+}  // namespace lpcal

@@ -1,0 +1,38 @@
+// Writer of `lpcal-result/1` (docs/formats.md): status, DEV, every parameter, and the
+// project's own fields (points, stages, per-iteration history, configuration, provenance,
+// timing). Timing is kept in its own top-level "timing" object so that the rest of the file
+// is identical between runs on the same inputs.
+#ifndef LPCAL_IO_RESULT_IO_H_
+#define LPCAL_IO_RESULT_IO_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "solver/calibrate.h"
+
+namespace lpcal {
+
+struct Provenance {
+  std::string scans_path;
+  std::string config_path;
+  std::string command;
+};
+
+nlohmann::ordered_json ResultToJson(const CalibrationResult& result,
+                                    const CalibrationOptions& options,
+                                    const Provenance& provenance);
+
+// A result holding only parameter values (e.g. the truth of a simulation).
+nlohmann::ordered_json ParametersResultJson(const ParamVector& values, const ParamFlags& optimized,
+                                            double dev_mm);
+
+// Atomically, pretty-printed, newline-terminated.
+void WriteJsonFile(const nlohmann::ordered_json& j, const std::string& path);
+
+const char* LpcalVersion();
+const char* LpcalGitRevision();
+
+}  // namespace lpcal
+
+#endif  // LPCAL_IO_RESULT_IO_H_

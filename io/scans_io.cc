@@ -1,0 +1,490 @@
+#include "io/scans_io.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+
+namespace lpcal {
+
+namespace {
+
+using json = nlohmann::json;
+
+// Where in the document the parser is. Only the shapes of lpcal-scans/1 are tracked;
+// anything under an unknown key is skipped (files may carry extra fields).
+enum class Ctx {
+  kRoot,         // top-level object
+  kImage,        // "image": {...}
+  kScans,        // "scans": [...]
+  kScan,         // scans[i]: {...}
+  kPoses,        // scans[i].poses: [...]
+  kPoseRow,      // scans[i].poses[r]: [...]
+  kProfiles,     // scans[i].profiles: [...]
+  kProfileRow,   // scans[i].profiles[r]: [...]
+  kSkip,         // inside something we ignore
+};
+
+struct Frame {
+  Ctx ctx;
+  std::string key;  // the key being read in an object frame
+  size_t index = 0; // the element count in an array frame
+  std::set<std::string> seen;  // keys seen in an object frame
+};
+
+struct ScanBuild {
+  std::string id;
+  bool has_id = false, has_poses = false, has_profiles = false;
+  std::vector<Pose6> poses;
+  std::vector<double> values;          // all profile values, row after row
+  std::vector<uint32_t> row_lengths;   // per profile row
+  std::vector<size_t> pose_lengths;    // per pose row
+};
+
+class ScansSax : public nlohmann::json_sax<json> {
+ public:
+  explicit ScansSax(std::string name) : name_(std::move(name)) {}
+
+  // Results.
+  std::string format;
+  bool has_format = false, has_image = false, has_scans = false, has_width = false;
+  std::string pose_convention = "xyz_fixed_deg";
+  long long width = 0, height = 0;
+  std::vector<ScanBuild> scans;
+  // First error (set once; parsing stops).
+  std::unique_ptr<InputError> error;
+
+  bool null() override { return Scalar(Kind::kNull, 0.0, nullptr); }
+  bool boolean(bool) override { return Scalar(Kind::kBool, 0.0, nullptr); }
+  bool number_integer(number_integer_t v) override {
+    return Scalar(Kind::kNumber, static_cast<double>(v), nullptr);
+  }
+  bool number_unsigned(number_unsigned_t v) override {
+    return Scalar(Kind::kNumber, static_cast<double>(v), nullptr);
+  }
+  bool number_float(number_float_t v, const string_t&) override {
+    return Scalar(Kind::kNumber, v, nullptr);
+  }
+  bool string(string_t& s) override { return Scalar(Kind::kString, 0.0, &s); }
+  bool binary(binary_t&) override { return Scalar(Kind::kBool, 0.0, nullptr); }
+
+  bool start_object(std::size_t) override {
+    if (stack_.empty()) {
+      stack_.push_back({Ctx::kRoot, "", 0, {}});
+      return true;
+    }
+    Frame& top = stack_.back();
+    Ctx next = Ctx::kSkip;
+    if (top.ctx == Ctx::kRoot && top.key == "image") {
+      has_image = true;
+      next = Ctx::kImage;
+    } else if (top.ctx == Ctx::kScans) {
+      scans.emplace_back();
+      next = Ctx::kScan;
+    } else if (top.ctx != Ctx::kSkip && !IsIgnoredKey(top)) {
+      return Fail(Here(), "expected " + Expected(top) + ", found an object");
+    }
+    stack_.push_back({next, "", 0, {}});
+    return true;
+  }
+
+  bool key(string_t& k) override {
+    Frame& top = stack_.back();
+    if (top.ctx != Ctx::kSkip && !top.seen.insert(k).second) {
+      return Fail(Here(), "key \"" + k + "\" appears twice");
+    }
+    top.key = k;
+    return true;
+  }
+
+  bool end_object() override {
+    stack_.pop_back();
+    if (!stack_.empty()) Advance();
+    return true;
+  }
+
+  bool start_array(std::size_t) override {
+    if (stack_.empty()) return Fail("", "the file must hold a JSON object, found an array");
+    Frame& top = stack_.back();
+    Ctx next = Ctx::kSkip;
+    if (top.ctx == Ctx::kRoot && top.key == "scans") {
+      has_scans = true;
+      next = Ctx::kScans;
+    } else if (top.ctx == Ctx::kScan && top.key == "poses") {
+      scans.back().has_poses = true;
+      next = Ctx::kPoses;
+    } else if (top.ctx == Ctx::kScan && top.key == "profiles") {
+      scans.back().has_profiles = true;
+      next = Ctx::kProfiles;
+    } else if (top.ctx == Ctx::kPoses) {
+      scans.back().poses.emplace_back();
+      scans.back().pose_lengths.push_back(0);
+      next = Ctx::kPoseRow;
+    } else if (top.ctx == Ctx::kProfiles) {
+      scans.back().row_lengths.push_back(0);
+      next = Ctx::kProfileRow;
+    } else if (top.ctx != Ctx::kSkip && !IsIgnoredKey(top)) {
+      return Fail(Here(), "expected " + Expected(top) + ", found an array");
+    }
+    stack_.push_back({next, "", 0, {}});
+    return true;
+  }
+
+  bool end_array() override {
+    stack_.pop_back();
+    if (!stack_.empty()) Advance();
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception& ex) override {
+    if (!error) {
+      std::string what = ex.what();
+      // nlohmann's text: "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
+      const size_t p = what.find("parse error");
+      if (p != std::string::npos) what = what.substr(p);
+      if (last_token.empty() || position == 0) what = "empty or truncated file: " + what;
+      error = std::make_unique<InputError>(name_, "", "not valid JSON: " + what);
+    }
+    return false;
+  }
+
+ private:
+  enum class Kind { kNull, kBool, kNumber, kString };
+
+  bool Scalar(Kind kind, double number, string_t* text) {
+    if (stack_.empty()) return Fail("", "the file must hold a JSON object");
+    Frame& top = stack_.back();
+    switch (top.ctx) {
+      case Ctx::kRoot:
+        if (top.key == "format") {
+          if (kind != Kind::kString) return Fail("format", "must be a string (\"lpcal-scans/1\")");
+          format = *text;
+          has_format = true;
+        } else if (top.key == "pose_convention") {
+          if (kind != Kind::kString) return Fail("pose_convention", "must be a string");
+          pose_convention = *text;
+        } else if (top.key == "image" || top.key == "scans") {
+          return Fail(top.key, std::string("must be ") +
+                                   (top.key == "image" ? "an object" : "an array of scans"));
+        }
+        break;
+      case Ctx::kImage:
+        if (top.key == "width" || top.key == "height") {
+          if (kind != Kind::kNumber || number != std::floor(number) || number < 1 ||
+              number > 65535) {
+            return Fail("image." + top.key, "must be a whole number of pixels from 1 to 65535");
+          }
+          (top.key == "width" ? width : height) = static_cast<long long>(number);
+          if (top.key == "width") has_width = true;
+        }
+        break;
+      case Ctx::kScans:
+        return Fail(Here(), "each scan must be an object with \"poses\" and \"profiles\"");
+      case Ctx::kScan: {
+        ScanBuild& s = scans.back();
+        if (top.key == "id") {
+          if (kind == Kind::kString) {
+            s.id = *text;
+          } else if (kind == Kind::kNumber) {
+            std::ostringstream os;
+            os << number;
+            s.id = os.str();
+          } else {
+            return Fail(Here(), "must be a string");
+          }
+          s.has_id = true;
+        } else if (top.key == "poses" || top.key == "profiles") {
+          return Fail(Here(), "must be an array of rows");
+        }
+        break;
+      }
+      case Ctx::kPoses:
+        return Fail(Here(), "each pose must be an array [x, y, z, rx, ry, rz]");
+      case Ctx::kPoseRow: {
+        ScanBuild& s = scans.back();
+        size_t& n = s.pose_lengths.back();
+        if (kind != Kind::kNumber) return Fail(Here(), "a pose value must be a number");
+        if (!std::isfinite(number)) return Fail(Here(), "is not a finite number");
+        if (n < 6) s.poses.back()[n] = number;
+        ++n;
+        break;
+      }
+      case Ctx::kProfiles:
+        return Fail(Here(), "each profile must be an array of v values (null where nothing "
+                            "was detected)");
+      case Ctx::kProfileRow: {
+        ScanBuild& s = scans.back();
+        if (kind == Kind::kNull) {
+          s.values.push_back(std::nan(""));
+        } else if (kind == Kind::kNumber) {
+          if (!std::isfinite(number)) return Fail(Here(), "is not a finite number");
+          s.values.push_back(number);
+        } else {
+          return Fail(Here(), "must be a number (the row v) or null");
+        }
+        ++s.row_lengths.back();
+        break;
+      }
+      case Ctx::kSkip:
+        break;
+    }
+    Advance();
+    return true;
+  }
+
+  // After a value inside an array, count it.
+  void Advance() {
+    Frame& top = stack_.back();
+    if (top.ctx == Ctx::kScans || top.ctx == Ctx::kPoses || top.ctx == Ctx::kPoseRow ||
+        top.ctx == Ctx::kProfiles || top.ctx == Ctx::kProfileRow) {
+      ++top.index;
+    } else if (top.ctx == Ctx::kSkip) {
+      ++top.index;
+    }
+  }
+
+  bool IsIgnoredKey(const Frame& f) const {
+    if (f.ctx == Ctx::kRoot) return f.key != "format" && f.key != "image" && f.key != "scans" &&
+                                    f.key != "pose_convention";
+    if (f.ctx == Ctx::kImage) return f.key != "width" && f.key != "height";
+    if (f.ctx == Ctx::kScan) return f.key != "id" && f.key != "poses" && f.key != "profiles";
+    return false;
+  }
+
+  std::string Expected(const Frame& f) const {
+    switch (f.ctx) {
+      case Ctx::kRoot:
+        return f.key == "image" ? "an object" : f.key == "scans" ? "an array" : "a string";
+      case Ctx::kImage: return "a whole number";
+      case Ctx::kScans: return "a scan object";
+      case Ctx::kScan: return f.key == "id" ? "a string" : "an array";
+      case Ctx::kPoses: return "a pose array";
+      case Ctx::kPoseRow: return "a number";
+      case Ctx::kProfiles: return "a profile array";
+      case Ctx::kProfileRow: return "a number or null";
+      default: return "a value";
+    }
+  }
+
+  // The place of the value being read, e.g. scans[3] (id "a"): profiles[17][200].
+  std::string Here() const {
+    std::string s;
+    for (size_t i = 0; i < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      switch (f.ctx) {
+        case Ctx::kRoot:
+        case Ctx::kImage:
+          if (!f.key.empty()) s += (s.empty() ? "" : ".") + f.key;
+          break;
+        case Ctx::kScans: {
+          s += "[" + std::to_string(f.index) + "]";
+          if (i + 1 < stack_.size() && scans.back().has_id) s += " (id \"" + scans.back().id + "\")";
+          break;
+        }
+        case Ctx::kScan:
+          s += ": " + f.key;
+          break;
+        case Ctx::kPoses:
+        case Ctx::kProfiles:
+        case Ctx::kPoseRow:
+        case Ctx::kProfileRow:
+          s += "[" + std::to_string(f.index) + "]";
+          break;
+        case Ctx::kSkip:
+          break;
+      }
+    }
+    return s;
+  }
+
+  bool Fail(const std::string& place, const std::string& what) {
+    if (!error) error = std::make_unique<InputError>(name_, place, what);
+    return false;
+  }
+
+  std::string name_;
+  std::vector<Frame> stack_;
+};
+
+std::string ScanPlace(size_t index, const ScanBuild& s) {
+  std::string p = "scans[" + std::to_string(index) + "]";
+  if (s.has_id) p += " (id \"" + s.id + "\")";
+  return p;
+}
+
+ScanSet Finish(ScansSax& sax, const std::string& name) {
+  if (sax.error) throw *sax.error;
+  if (!sax.has_format) throw InputError(name, "format", "missing (expected \"lpcal-scans/1\")");
+  if (sax.format != kScansFormat) {
+    throw InputError(name, "format",
+                     "is \"" + sax.format + "\", expected \"" + kScansFormat + "\"" +
+                         (sax.format.rfind("lpcal-", 0) == 0
+                              ? " (is this a configuration or result file given as scans?)"
+                              : ""));
+  }
+  if (sax.pose_convention != "xyz_fixed_deg") {
+    throw InputError(name, "pose_convention",
+                     "unknown convention \"" + sax.pose_convention +
+                         "\" (known: xyz_fixed_deg: R = Rz(rz) Ry(ry) Rx(rx), degrees)");
+  }
+  if (!sax.has_image) throw InputError(name, "image", "missing (expected {\"width\": ..., \"height\": ...})");
+  if (!sax.has_width) throw InputError(name, "image.width", "missing");
+  if (!sax.has_scans) throw InputError(name, "scans", "missing");
+  if (sax.scans.empty()) throw InputError(name, "scans", "is empty: there is nothing to calibrate");
+  ScanSet out;
+  out.width = static_cast<int>(sax.width);
+  out.height = static_cast<int>(sax.height);
+  std::set<std::string> ids;
+  for (size_t k = 0; k < sax.scans.size(); ++k) {
+    ScanBuild& b = sax.scans[k];
+    const std::string place = ScanPlace(k, b);
+    if (!b.has_poses) throw InputError(name, place, "\"poses\" is missing");
+    if (!b.has_profiles) throw InputError(name, place, "\"profiles\" is missing");
+    if (b.poses.size() != b.row_lengths.size()) {
+      throw InputError(name, place,
+                       std::to_string(b.poses.size()) + " poses but " +
+                           std::to_string(b.row_lengths.size()) +
+                           " profiles: there must be one pose per profile");
+    }
+    if (b.poses.empty()) throw InputError(name, place, "is empty (no profile)");
+    for (size_t r = 0; r < b.pose_lengths.size(); ++r) {
+      if (b.pose_lengths[r] != 6) {
+        throw InputError(name, place + ": poses[" + std::to_string(r) + "]",
+                         "has " + std::to_string(b.pose_lengths[r]) +
+                             " values, expected 6 (x, y, z in mm, rx, ry, rz in degrees)");
+      }
+      const Pose6& p = b.poses[r];
+      for (int j = 0; j < 3; ++j) {
+        if (std::abs(p[j]) > 1e4) {
+          throw InputError(name, place + ": poses[" + std::to_string(r) + "][" + std::to_string(j) + "]",
+                           "position " + std::to_string(p[j]) +
+                               " mm is beyond 10 m: positions must be in millimetres");
+        }
+      }
+      for (int j = 3; j < 6; ++j) {
+        if (std::abs(p[j]) > 360.0) {
+          throw InputError(name, place + ": poses[" + std::to_string(r) + "][" + std::to_string(j) + "]",
+                           "angle " + std::to_string(p[j]) + " is beyond +-360: angles must be in degrees");
+        }
+      }
+    }
+    size_t offset = 0;
+    size_t detected = 0;
+    for (size_t r = 0; r < b.row_lengths.size(); ++r) {
+      if (static_cast<long long>(b.row_lengths[r]) != sax.width) {
+        throw InputError(name, place + ": profiles[" + std::to_string(r) + "]",
+                         "has " + std::to_string(b.row_lengths[r]) + " values, expected " +
+                             std::to_string(sax.width) + " (image.width)");
+      }
+      for (long long u = 0; u < sax.width; ++u) {
+        const double v = b.values[offset + u];
+        if (std::isnan(v)) continue;
+        ++detected;
+        const double top = sax.height > 0 ? sax.height - 0.5 : 65535.0;
+        if (v < -0.5 || v > top) {
+          std::ostringstream w;
+          w << "v = " << v << " lies outside the image rows [-0.5, " << top << "]";
+          throw InputError(name, place + ": profiles[" + std::to_string(r) + "][" + std::to_string(u) + "]",
+                           w.str());
+        }
+      }
+      offset += b.row_lengths[r];
+    }
+    if (detected == 0) throw InputError(name, place, "has no detected point (every value is null)");
+    Scan scan;
+    scan.id = b.has_id ? b.id : std::to_string(k);
+    if (!ids.insert(scan.id).second) {
+      throw InputError(name, place, "id \"" + scan.id + "\" is used by an earlier scan too");
+    }
+    scan.poses = std::move(b.poses);
+    scan.v = std::move(b.values);
+    b = ScanBuild();
+    out.scans.push_back(std::move(scan));
+  }
+  return out;
+}
+
+void AppendDouble(std::string* s, double v, int precision) {
+  char buf[64];
+  const auto r = precision < 0 ? std::to_chars(buf, buf + sizeof(buf), v)
+                               : std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed,
+                                               precision);
+  s->append(buf, r.ptr);
+}
+
+}  // namespace
+
+ScanSet ReadScans(const std::string& path) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");
+  ScansSax sax(path);
+  json::sax_parse(f.get(), &sax);
+  return Finish(sax, path);
+}
+
+ScanSet ParseScans(const std::string& text, const std::string& name) {
+  ScansSax sax(name);
+  json::sax_parse(text, &sax);
+  return Finish(sax, name);
+}
+
+void WriteScans(const ScanSet& scans, std::ostream& out) {
+  std::string s;
+  s.reserve(1 << 20);
+  s += "{\n\"format\": \"";
+  s += kScansFormat;
+  s += "\",\n\"image\": {\"width\": " + std::to_string(scans.width);
+  if (scans.height > 0) s += ", \"height\": " + std::to_string(scans.height);
+  s += "},\n\"pose_convention\": \"xyz_fixed_deg\",\n\"scans\": [\n";
+  for (size_t k = 0; k < scans.scans.size(); ++k) {
+    const Scan& scan = scans.scans[k];
+    s += "{\"id\": " + json(scan.id).dump() + ",\n\"poses\": [\n";
+    for (size_t i = 0; i < scan.poses.size(); ++i) {
+      s += "[";
+      for (int j = 0; j < 6; ++j) {
+        if (j) s += ", ";
+        AppendDouble(&s, scan.poses[i][j], -1);  // shortest exact round trip
+      }
+      s += i + 1 < scan.poses.size() ? "],\n" : "]\n";
+    }
+    s += "],\n\"profiles\": [\n";
+    for (size_t i = 0; i < scan.NumProfiles(); ++i) {
+      const double* row = scan.Profile(i, scans.width);
+      s += "[";
+      for (int u = 0; u < scans.width; ++u) {
+        if (u) s += ",";
+        if (std::isnan(row[u])) {
+          s += "null";
+        } else {
+          AppendDouble(&s, row[u], 6);  // 1e-6 px: 4e-7 mm of depth
+        }
+      }
+      s += i + 1 < scan.NumProfiles() ? "],\n" : "]\n";
+      if (s.size() > (1 << 20)) {
+        out << s;
+        s.clear();
+      }
+    }
+    s += k + 1 < scans.scans.size() ? "]},\n" : "]}\n";
+  }
+  s += "]\n}\n";
+  out << s;
+}
+
+void WriteScansFile(const ScanSet& scans, const std::string& path) {
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteScans(scans, out); });
+}
+
+}  // namespace lpcal

@@ -1,0 +1,30 @@
+// Reader and writer of `lpcal-scans/1` (docs/formats.md).
+//
+// The reader streams the file through nlohmann::json's SAX interface straight into the
+// ScanSet (no document tree), so a 4 M-point file needs little more memory than its points.
+// Every defect is an InputError naming the file, the scan (index and id), the row and
+// column or JSON key, and what is wrong; nothing is skipped silently.
+#ifndef LPCAL_IO_SCANS_IO_H_
+#define LPCAL_IO_SCANS_IO_H_
+
+#include <ostream>
+#include <string>
+
+#include "model/scan_set.h"
+
+namespace lpcal {
+
+constexpr const char* kScansFormat = "lpcal-scans/1";
+
+// Throws InputError.
+ScanSet ReadScans(const std::string& path);
+// `name` is used in messages only.
+ScanSet ParseScans(const std::string& text, const std::string& name);
+
+void WriteScans(const ScanSet& scans, std::ostream& out);
+// Atomically (io/atomic_file.h).
+void WriteScansFile(const ScanSet& scans, const std::string& path);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_IO_SCANS_IO_H_

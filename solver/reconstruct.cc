@@ -1,0 +1,36 @@
+#include "solver/reconstruct.h"
+
+#include <cmath>
+
+#include "model/transform_chain.h"
+
+namespace lpcal {
+
+std::vector<ReconstructedPoint> Reconstruct(const ScanSet& scans, const ParamVector& params,
+                                            Frame frame) {
+  std::vector<ReconstructedPoint> out;
+  out.reserve(scans.NumPoints());
+  const double* intr = params.data() + kIntrinsicOffset;
+  const Rigid3<double> flange_from_sensor = RigidFromPose(params.data() + kHandEyeOffset);
+  const Rigid3<double> plate_from_base = Inverse(RigidFromPose(params.data() + kPlateOffset));
+  for (size_t s = 0; s < scans.scans.size(); ++s) {
+    const Scan& scan = scans.scans[s];
+    for (size_t i = 0; i < scan.NumProfiles(); ++i) {
+      Rigid3<double> to_out =
+          Compose(RigidFromPose(scan.poses[i].data()), flange_from_sensor);  // base_from_sensor
+      if (frame == Frame::kPlate) to_out = Compose(plate_from_base, to_out);
+      const double* row = scan.Profile(i, scans.width);
+      for (int u = 0; u < scans.width; ++u) {
+        if (std::isnan(row[u])) continue;
+        ReconstructedPoint rp;
+        SensorPointFromPixel<double>(intr, u, row[u], rp.p.data());
+        Apply(to_out, rp.p.data(), rp.p.data());
+        rp.scan = static_cast<int>(s);
+        out.push_back(rp);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,26 @@
+// Applying a calibration: every detected point of a scan set through the chain into the
+// robot base frame {B} or the plate frame {R} (model/transform_chain.h).
+#ifndef LPCAL_SOLVER_RECONSTRUCT_H_
+#define LPCAL_SOLVER_RECONSTRUCT_H_
+
+#include <array>
+#include <vector>
+
+#include "model/parameters.h"
+#include "model/scan_set.h"
+
+namespace lpcal {
+
+enum class Frame { kBase, kPlate };
+
+struct ReconstructedPoint {
+  std::array<double, 3> p;
+  int scan;
+};
+
+std::vector<ReconstructedPoint> Reconstruct(const ScanSet& scans, const ParamVector& params,
+                                            Frame frame);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_RECONSTRUCT_H_

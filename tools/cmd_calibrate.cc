@@ -1,0 +1,74 @@
+#include <cstdio>
+#include <string>
+
+#include "io/config_io.h"
+#include "io/result_io.h"
+#include "io/scans_io.h"
+#include "solver/calibrate.h"
+#include "tools/args.h"
+#include "tools/commands.h"
+
+namespace lpcal {
+
+int RunCalibrate(int argc, char** argv) {
+  Args args("calibrate",
+            "Finds the profilometer's intrinsics, the hand-eye pose and the plate's pose from\n"
+            "scans of the reference plate (Levenberg-Marquardt on every detected point).\n"
+            "Prints initial, final (and true) values; progress per iteration on stderr.",
+            {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
+             {"config", "FILE", "configuration (lpcal-config/1) or an earlier result", ""},
+             {"out", "FILE", "result (lpcal-result/1)", ""},
+             {"truth", "FILE", "true parameters to print beside the result (simulations)", ""},
+             {"threads", "N", "threads (0: all cores; overrides the configuration)", ""},
+             {"reduction", "NxM", "point-cloud reduction dN x dM (overrides the configuration)", ""},
+             {"quiet", "", "no per-iteration progress", ""}});
+  if (!args.Parse(argc, argv)) return 0;
+  const std::string scans_path = args.Required("scans");
+  const std::string config_path = args.Required("config");
+  const std::string out_path = args.Required("out");
+  RefuseOverwrite(out_path, scans_path);
+  RefuseOverwrite(out_path, config_path);
+  if (args.Has("truth")) RefuseOverwrite(out_path, args.Get("truth"));
+
+  CalibrationOptions options = ReadConfig(config_path);
+  if (args.Has("threads")) options.lm.threads = args.GetInt("threads");
+  if (args.Has("reduction")) {
+    const std::string r = args.Get("reduction");
+    int n = 0, m = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(r.c_str(), "%d%c%d%c", &n, &x, &m, &extra) != 3 || (x != 'x' && x != 'X') ||
+        n < 1 || m < 1) {
+      throw UsageError("--reduction must look like 16x8 (dN x dM, both >= 1), got '" + r + "'");
+    }
+    options.reduction.dN = n;
+    options.reduction.dM = m;
+  }
+  const std::string error = options.Check();
+  if (!error.empty()) throw UsageError(error);
+  ParamVector truth{};
+  const bool has_truth = args.Has("truth");
+  if (has_truth) truth = ReadParameterValues(args.Get("truth"));
+  const ScanSet scans = ReadScans(scans_path);
+  std::fprintf(stderr, "%zu scans, %zu profiles, %zu points\n", scans.scans.size(),
+               scans.NumProfiles(), scans.NumPoints());
+
+  const bool quiet = args.Flag("quiet");
+  const size_t stages = options.lm.blend_schedule_mm.size();
+  const CalibrationResult result = Calibrate(scans, options, [&](const IterationRecord& r) {
+    if (!quiet) PrintProgress(r, stages);
+  });
+  Provenance prov{scans_path, config_path, CommandLine("calibrate", argc, argv)};
+  WriteJsonFile(ResultToJson(result, options, prov), out_path);
+
+  PrintParameterTable(stdout, result, has_truth ? &truth : nullptr);
+  std::printf("\nDEV %.5f mm (initial %.5f mm) over %zu accepted points, %zu rejected (gate %.3f mm)\n",
+              result.dev_mm, result.dev_initial_mm, result.points_accepted, result.points_rejected,
+              result.gate_mm);
+  std::printf("%d iterations in %zu stages, %.1f s\n", result.iterations, result.stages.size(),
+              result.seconds_total);
+  for (const std::string& w : result.warnings) std::printf("warning: %s\n", w.c_str());
+  std::printf("%s; wrote %s\n", result.converged ? "converged" : "NOT CONVERGED", out_path.c_str());
+  return result.converged ? 0 : 1;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,100 @@
+#include <cstdio>
+#include <string>
+
+#include "io/config_io.h"
+#include "io/result_io.h"
+#include "io/scans_io.h"
+#include "model/simulator.h"
+#include "solver/deviation.h"
+#include "tools/args.h"
+#include "tools/commands.h"
+
+namespace lpcal {
+
+int RunSimulate(int argc, char** argv) {
+  Args args("simulate",
+            "Simulates scans of the grooved reference plate with the paper's set-up: the laser\n"
+            "sheet traced onto the exact plate, imaged through the distorted pinhole camera, then\n"
+            "detection noise and robot pose error. Writes the scans (lpcal-scans/1), the true\n"
+            "parameters (truth.json, lpcal-result/1) and an initial configuration (Table A1\n"
+            "initial values; theta, cU, cV, k2, dU, dV fixed at the truth; lpcal-config/1).",
+            {{"preset", "NAME", "paper | cnc | detection-only (robot error 0.1 mm / 0.01 mm / none)", "paper"},
+             {"seed", "N", "seed of every random choice", "1"},
+             {"profiles", "N", "profiles per scan (426 = the paper's full density)", "426"},
+             {"out-dir", "DIR", "folder for scans.json, truth.json, config.json", "."},
+             {"scans", "FILE", "scans file (default DIR/scans.json)", ""},
+             {"truth", "FILE", "truth file (default DIR/truth.json)", ""},
+             {"config", "FILE", "initial configuration (default DIR/config.json)", ""},
+             {"sigma-v", "PX", "detection noise on v (std)", ""},
+             {"outliers", "FRACTION", "share of gross outliers (v moved by up to +-20 px)", "0"},
+             {"dropouts", "FRACTION", "share of detections dropped", "0"},
+             {"threads", "N", "threads for the ray tracing (0: all cores)", "0"}});
+  if (!args.Parse(argc, argv)) return 0;
+  SimulationOptions o;
+  try {
+    o = PresetOptions(args.Get("preset"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--preset: ") + e.what());
+  }
+  o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  o.profiles_per_scan = args.GetInt("profiles");
+  if (o.profiles_per_scan < 2) throw UsageError("--profiles must be at least 2");
+  // Keep the paper's 120 mm scan length at any density.
+  o.step_mm = 0.28 * 425.0 / (o.profiles_per_scan - 1);
+  if (args.Has("sigma-v")) o.sigma_v_px = args.GetDouble("sigma-v");
+  o.outlier_fraction = args.GetDouble("outliers");
+  o.dropout_fraction = args.GetDouble("dropouts");
+  o.threads = args.GetInt("threads");
+  const std::string error = o.Check();
+  if (!error.empty()) throw UsageError(error);
+  const std::string dir = args.Get("out-dir");
+  const std::string scans_path = args.Has("scans") ? args.Get("scans") : dir + "/scans.json";
+  const std::string truth_path = args.Has("truth") ? args.Get("truth") : dir + "/truth.json";
+  const std::string config_path = args.Has("config") ? args.Get("config") : dir + "/config.json";
+
+  std::fprintf(stderr, "simulating %zu scans x %d profiles (preset %s, seed %llu) ...\n",
+               o.plan.size(), o.profiles_per_scan, args.Get("preset").c_str(),
+               static_cast<unsigned long long>(o.seed));
+  const SimulationOutput sim = Simulate(o);
+  const SimulationStats& st = sim.stats;
+  std::fprintf(stderr,
+               "%zu points detected of %zu columns (hidden %zu, off plate %zu, off image %zu, "
+               "ambiguous %zu, outliers %zu, dropouts %zu)\n",
+               st.detected, st.columns, st.hidden, st.off_plate, st.off_image, st.ambiguous,
+               st.outliers, st.dropouts);
+
+  // The configuration: Table A1 initial values, the paper's fixed parameters at the truth.
+  CalibrationOptions config;
+  for (int i = 0; i < kNumParams; ++i) {
+    if (!config.optimize[i]) config.values[i] = o.truth[i];
+  }
+  const Observations obs = BuildObservations(sim.scans, config.clip, config.reduction);
+  const DevSummary dev_truth = ExactDev(obs, o.truth, config);
+
+  nlohmann::ordered_json truth = ParametersResultJson(o.truth, config.optimize, dev_truth.dev_mm);
+  truth["simulation"] = {{"preset", args.Get("preset")},
+                         {"seed", o.seed},
+                         {"profiles_per_scan", o.profiles_per_scan},
+                         {"step_mm", o.step_mm},
+                         {"sigma_v_px", o.sigma_v_px},
+                         {"robot_translation_mm", o.robot_translation_mm},
+                         {"robot_rotation_deg", o.robot_rotation_deg},
+                         {"robot_jitter_mm", o.robot_jitter_mm},
+                         {"outlier_fraction", o.outlier_fraction},
+                         {"dropout_fraction", o.dropout_fraction},
+                         {"points", st.detected},
+                         {"hidden", st.hidden},
+                         {"off_plate", st.off_plate},
+                         {"off_image", st.off_image},
+                         {"ambiguous", st.ambiguous}};
+  truth["note"] = "dev_mm is the gated exact-plate DEV of the simulated (noisy) data at the true "
+                  "parameters";
+  WriteScansFile(sim.scans, scans_path);
+  WriteJsonFile(truth, truth_path);
+  WriteJsonFile(ConfigToJson(config), config_path);
+  std::fprintf(stderr, "DEV of the data at the true parameters: %.5f mm\nwrote %s, %s, %s\n",
+               dev_truth.dev_mm, scans_path.c_str(), truth_path.c_str(), config_path.c_str());
+  return 0;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,46 @@
+#include <cmath>
+
+#include "io/atomic_file.h"
+#include "io/result_io.h"
+#include "tools/args.h"
+#include "tools/commands.h"
+
+namespace lpcal {
+
+const char* LpcalVersionString() {
+  static const std::string s = std::string(LpcalVersion()) + " (" + LpcalGitRevision() + ")";
+  return s.c_str();
+}
+
+void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const ParamVector* truth) {
+  std::fprintf(out, "%-7s %-4s %14s %14s", "param", "unit", "initial", "final");
+  if (truth) std::fprintf(out, " %14s %12s", "truth", "final-truth");
+  std::fprintf(out, "  %s\n", "");
+  for (int i = 0; i < kNumParams; ++i) {
+    std::fprintf(out, "%-7s %-4s %14.6f %14.6f", ParamName(i), ParamTable()[i].unit, r.initial[i],
+                 r.values[i]);
+    if (truth) {
+      std::fprintf(out, " %14.6f %12.6f", (*truth)[i], r.values[i] - (*truth)[i]);
+    }
+    std::fprintf(out, "  %s\n", r.optimized[i] ? "free" : "fixed");
+  }
+}
+
+void PrintProgress(const IterationRecord& r, size_t stages) {
+  std::fprintf(stderr, "stage %d/%zu  blend %.3f mm  iter %3d  cost %.6e  DEV %.5f mm  %.1f s\n",
+               r.stage + 1, stages, r.blend_mm, r.iteration, r.cost, r.dev_mm, r.seconds);
+}
+
+void RefuseOverwrite(const std::string& out, const std::string& input) {
+  if (!input.empty() && (out == input || SameFile(out, input))) {
+    throw UsageError("refusing to write " + out + ": it is an input of this run");
+  }
+}
+
+std::string CommandLine(const char* command, int argc, char** argv) {
+  std::string s = std::string("lpcal ") + command;
+  for (int i = 0; i < argc; ++i) s += std::string(" ") + argv[i];
+  return s;
+}
+
+}  // namespace lpcal
