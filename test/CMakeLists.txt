@@ -7,3 +7,14 @@ endfunction()
 lpcal_test(model_test lpcal_model)
 lpcal_test(plate_test lpcal_model)
 lpcal_test(simulator_test lpcal_solver)
+lpcal_test(profile_cost_test lpcal_solver)
+lpcal_test(io_test lpcal_io)
+lpcal_test(calibrate_test lpcal_solver)
+
+# find_package(lpcal) from an installed tree.
+add_test(NAME find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
+
+add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lpcal>)

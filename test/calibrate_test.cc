@@ -1,0 +1,114 @@
+// End-to-end round trips: truth -> simulate -> perturbed initial values (Table A1) ->
+// calibrate -> compare, at reduced density (CI time); the full-density figures are in
+// docs/validation.md and are produced by scripts/validate.sh.
+#include "solver/calibrate.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "model/simulator.h"
+#include "solver/deviation.h"
+
+namespace lpcal {
+namespace {
+
+double MaxAbs(const ParamVector& a, const ParamVector& b, std::initializer_list<int> idx) {
+  double m = 0.0;
+  for (int i : idx) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+struct SimRun {
+  SimulationOutput sim;
+  CalibrationOptions options;
+  CalibrationResult result;
+  DevSummary dev_truth;
+};
+
+// 15 scans x `profiles` profiles; the paper's defaults (theta, cU, cV, k2, dU, dV fixed at
+// the truth), everything else from Table A1.
+SimRun CalibrateSim(const std::string& preset, int profiles, uint64_t seed) {
+  SimRun r;
+  SimulationOptions so = PresetOptions(preset);
+  so.profiles_per_scan = profiles;
+  so.step_mm = 119.0 / (profiles - 1);
+  so.seed = seed;
+  r.sim = Simulate(so);
+  for (int i = 0; i < kNumParams; ++i) {
+    if (!r.options.optimize[i]) r.options.values[i] = so.truth[i];
+  }
+  r.options.lm.dev_every_iteration = false;
+  r.result = lpcal::Calibrate(r.sim.scans, r.options);
+  const Observations obs = BuildObservations(r.sim.scans, r.options.clip, r.options.reduction);
+  r.dev_truth = ExactDev(obs, so.truth, r.options);
+  return r;
+}
+
+// Detection noise only, 40 profiles per scan (~400 k points, ~1/10 of the paper's density).
+// At full density an independent simulation puts the scatter at a few um and a few
+// thousandths of a degree (MODEL-NOTES); at 1/10 of the points it is ~3x larger. The bounds
+// below are ~3x the full-density acceptance bounds of the issue: a model or solver defect
+// shows as errors of 0.1 mm and 0.1 deg and more (Table A1 starts 2-6 mm and 3-5 deg off).
+TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
+  const SimRun r = CalibrateSim("detection-only", 40, 7);
+  const ParamVector& t = PaperTruth();
+  const ParamVector& e = r.result.values;
+  ASSERT_TRUE(r.result.converged) << (r.result.warnings.empty() ? "" : r.result.warnings[0]);
+  // The fit cannot be worse than the truth on its own data (it minimizes nearly the same sum).
+  EXPECT_LE(r.result.dev_mm, r.dev_truth.dev_mm * (1 + 1e-4));
+  EXPECT_GE(r.result.dev_mm, r.dev_truth.dev_mm * 0.99);
+  EXPECT_LT(MaxAbs(e, t, {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}), 0.03);          // mm
+  EXPECT_LT(MaxAbs(e, t, {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.015);   // deg
+  EXPECT_LT(std::abs(e[kF] - t[kF]), 0.006);
+  EXPECT_LT(std::abs(e[kAlpha] - t[kAlpha]), 0.003);
+  EXPECT_LT(std::abs(e[kL] - t[kL]), 0.02);
+  EXPECT_LT(std::abs(e[kK1] - t[kK1]), 0.006);
+  // Fixed parameters stay where they were put.
+  EXPECT_EQ(e[kCU], t[kCU]);
+  EXPECT_EQ(e[kTheta], t[kTheta]);
+  std::printf("DEV %.6f mm (truth %.6f), %d iterations\n", r.result.dev_mm, r.dev_truth.dev_mm,
+              r.result.iterations);
+}
+
+// The paper's robot error: the fit absorbs per-scan errors, so its DEV is below the truth's.
+TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
+  const SimRun r = CalibrateSim("paper", 30, 3);
+  EXPECT_LE(r.result.dev_mm, r.dev_truth.dev_mm);
+  EXPECT_LT(r.result.dev_mm, r.options.dev_max_mm);
+  // Translations scatter by 0.3-0.5 mm here (MODEL-NOTES); 2 mm is far beyond that and far
+  // below the Table A1 start (5.8 mm off in Y_SZ).
+  EXPECT_LT(MaxAbs(r.result.values, PaperTruth(), {kXSZ, kYSZ, kZSZ}), 2.0);
+}
+
+// Every parameter free: ends without a crash, converged or with a clear warning.
+TEST(CalibrateTest, EverythingFreeEndsCleanly) {
+  SimulationOptions so = PresetOptions("detection-only");
+  so.profiles_per_scan = 12;
+  so.step_mm = 119.0 / 11;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  o.optimize.fill(true);
+  o.lm.max_iterations_per_stage = 30;
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_TRUE(r.converged || !r.warnings.empty());
+  EXPECT_TRUE(std::isfinite(r.dev_mm));
+  for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
+}
+
+TEST(CalibrateTest, TooFewPointsIsAWarningNotACrash) {
+  SimulationOptions so = PresetOptions("detection-only");
+  so.profiles_per_scan = 3;
+  so.plan.resize(1);
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  o.clip.left_columns = so.width;  // clips everything
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_FALSE(r.converged);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings[0].find("points are left"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lpcal

@@ -1,0 +1,234 @@
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "io/config_io.h"
+#include "io/input_error.h"
+#include "io/result_io.h"
+#include "io/scans_io.h"
+#include "model/simulator.h"
+
+namespace lpcal {
+namespace {
+
+ScanSet SmallScans() {
+  ScanSet s;
+  s.width = 4;
+  s.height = 10;
+  for (int k = 0; k < 2; ++k) {
+    Scan scan;
+    scan.id = "scan" + std::to_string(k);
+    scan.poses = {{1.5, 2.25, -3.125, 10.0, -20.5, 179.9}, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}};
+    scan.v = {1.25, std::nan(""), 3.5, 4.0, 0.0, 9.123456, std::nan(""), 2.0};
+    s.scans.push_back(scan);
+  }
+  return s;
+}
+
+std::string ToText(const ScanSet& s) {
+  std::ostringstream os;
+  WriteScans(s, os);
+  return os.str();
+}
+
+TEST(ScansIoTest, RoundTrip) {
+  const ScanSet a = SmallScans();
+  const ScanSet b = ParseScans(ToText(a), "mem");
+  ASSERT_EQ(b.width, 4);
+  ASSERT_EQ(b.height, 10);
+  ASSERT_EQ(b.scans.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(b.scans[k].id, a.scans[k].id);
+    EXPECT_EQ(b.scans[k].poses, a.scans[k].poses);  // exact: shortest round-trip digits
+    ASSERT_EQ(b.scans[k].v.size(), a.scans[k].v.size());
+    for (size_t i = 0; i < a.scans[k].v.size(); ++i) {
+      if (std::isnan(a.scans[k].v[i])) {
+        EXPECT_TRUE(std::isnan(b.scans[k].v[i]));
+      } else {
+        EXPECT_NEAR(b.scans[k].v[i], a.scans[k].v[i], 5e-7);  // written with 6 decimals
+      }
+    }
+  }
+}
+
+TEST(ScansIoTest, OptionalFieldsAndExtraKeys) {
+  const ScanSet s = ParseScans(R"({"format": "lpcal-scans/1", "image": {"width": 2},
+      "acquired_by": {"software": "x", "list": [1, 2]},
+      "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1.5, null]], "note": "extra"}]})", "mem");
+  EXPECT_EQ(s.scans[0].id, "0");  // default id: the index
+  EXPECT_EQ(s.height, 0);
+}
+
+// Each defect gives an InputError whose message names the place and the problem.
+struct Defect {
+  const char* name;
+  const char* text;
+  const char* expected;  // a part of the message
+};
+
+class ScansDefectTest : public ::testing::TestWithParam<Defect> {};
+
+TEST_P(ScansDefectTest, ClearMessage) {
+  const Defect& d = GetParam();
+  try {
+    ParseScans(d.text, "bad.json");
+    FAIL() << "no error for " << d.name;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(d.expected), std::string::npos) << d.name << ": " << msg;
+  }
+}
+
+#define HEAD R"({"format": "lpcal-scans/1", "image": {"width": 3, "height": 10}, )"
+INSTANTIATE_TEST_SUITE_P(
+    Defects, ScansDefectTest,
+    ::testing::Values(
+        Defect{"not json", "this is not json", "not valid JSON"},
+        Defect{"empty", "", "not valid JSON"},
+        Defect{"truncated", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,2,)",
+               "not valid JSON"},
+        Defect{"array root", "[1, 2]", "must hold a JSON object"},
+        Defect{"missing format", R"({"image": {"width": 3}, "scans": []})", "format: missing"},
+        Defect{"wrong format", R"({"format": "lpcal-config/1", "image": {"width": 3}, "scans": []})",
+               "expected \"lpcal-scans/1\""},
+        Defect{"missing width", R"({"format": "lpcal-scans/1", "image": {}, "scans": []})",
+               "image.width: missing"},
+        Defect{"width not integer", R"({"format": "lpcal-scans/1", "image": {"width": 3.5}})",
+               "image.width: must be a whole number"},
+        Defect{"missing scans", R"({"format": "lpcal-scans/1", "image": {"width": 3}})",
+               "scans: missing"},
+        Defect{"no scans", HEAD R"("scans": []})", "scans: is empty"},
+        Defect{"short row", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1, 2]]}]})",
+               "scans[0] (id \"a\"): profiles[0]: has 2 values, expected 3"},
+        Defect{"long row", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0],[0,0,0,0,0,0]], "profiles": [[1,2,3],[1,2,3,4]]}]})",
+               "profiles[1]: has 4 values, expected 3"},
+        Defect{"string in row", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1, "x", 3]]}]})",
+               "profiles[0][1]: must be a number"},
+        Defect{"NaN token", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1, NaN, 3]]}]})",
+               "not valid JSON"},
+        Defect{"unequal counts", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3],[1,2,3]]}]})",
+               "1 poses but 2 profiles"},
+        Defect{"empty scan", HEAD R"("scans": [{"id": "e", "poses": [], "profiles": []}]})",
+               "scans[0] (id \"e\"): is empty"},
+        Defect{"no detection", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[null,null,null]]}]})",
+               "has no detected point"},
+        Defect{"short pose", HEAD R"("scans": [{"poses": [[0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
+               "poses[0]: has 5 values, expected 6"},
+        Defect{"pose string", HEAD R"("scans": [{"poses": [[0,0,"a",0,0,0]], "profiles": [[1,2,3]]}]})",
+               "poses[0][2]: a pose value must be a number"},
+        Defect{"missing profiles", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]]}]})",
+               "\"profiles\" is missing"},
+        Defect{"v off image", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,20,3]]}]})",
+               "profiles[0][1]: v = 20 lies outside the image"},
+        Defect{"metres", HEAD R"("scans": [{"poses": [[0,0,1e5,0,0,0]], "profiles": [[1,2,3]]}]})",
+               "must be in millimetres"},
+        Defect{"radians?", HEAD R"("scans": [{"poses": [[0,0,0,0,0,400]], "profiles": [[1,2,3]]}]})",
+               "must be in degrees"},
+        Defect{"duplicate id", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]},
+                                              {"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
+               "id \"a\" is used by an earlier scan"},
+        Defect{"duplicate key", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
+               "appears twice"},
+        Defect{"unknown convention", HEAD R"("pose_convention": "zyx_euler_rad", "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
+               "unknown convention \"zyx_euler_rad\""},
+        Defect{"profiles not array", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": 3}]})",
+               "must be an array of rows"}),
+    [](const ::testing::TestParamInfo<Defect>& info) {
+      std::string n = info.param.name;
+      for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return n;
+    });
+#undef HEAD
+
+TEST(ScansIoTest, MissingFileNamesIt) {
+  try {
+    ReadScans("/nonexistent/dir/scans.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/scans.json: cannot be opened"),
+              std::string::npos);
+  }
+}
+
+TEST(ConfigIoTest, DefaultsAndRoundTrip) {
+  const CalibrationOptions d = ParseConfig(nlohmann::ordered_json::parse(R"({"format": "lpcal-config/1"})"), "c");
+  EXPECT_EQ(d.values, DefaultParamValues());
+  EXPECT_EQ(d.optimize, DefaultOptimizeFlags());
+  EXPECT_FALSE(d.optimize[kTheta]);
+  EXPECT_TRUE(d.optimize[kF]);
+  CalibrationOptions o;
+  o.values[kF] = 8.123;
+  o.optimize[kCU] = true;
+  o.weight[kL] = 0.5;
+  o.reduction.dN = 16;
+  o.lm.blend_schedule_mm = {0.5, 0.05};
+  o.gate.max_dzf = 3.0;
+  const CalibrationOptions b = ParseConfig(ConfigToJson(o), "c");
+  EXPECT_EQ(b.values, o.values);
+  EXPECT_EQ(b.optimize, o.optimize);
+  EXPECT_EQ(b.weight, o.weight);
+  EXPECT_EQ(b.reduction.dN, 16);
+  EXPECT_EQ(b.lm.blend_schedule_mm, o.lm.blend_schedule_mm);
+  EXPECT_EQ(b.gate.max_dzf, 3.0);
+}
+
+TEST(ConfigIoTest, ResultReadAsConfig) {
+  ParamVector v = PaperTruth();
+  ParamFlags f = DefaultOptimizeFlags();
+  f[kCU] = true;
+  const CalibrationOptions o = ParseConfig(ParametersResultJson(v, f, 0.05), "r");
+  EXPECT_EQ(o.values, v);
+  EXPECT_TRUE(o.optimize[kCU]);
+}
+
+void ExpectConfigError(const char* text, const char* expected) {
+  try {
+    ParseConfig(nlohmann::ordered_json::parse(text), "cfg.json");
+    FAIL() << "no error for " << text;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cfg.json"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigIoTest, Defects) {
+  ExpectConfigError(R"({"parameters": {}})", "format: missing");
+  ExpectConfigError(R"({"format": "lpcal-scans/1"})", "this is a scans file");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"focal": {"value": 8}}})",
+                    "parameters.focal: \"focal\" is not a parameter (did you mean \"f\"?)");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"rz_sz": {"value": 8}}})",
+                    "did you mean \"RZ_SZ\"?");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"value": "8"}}})",
+                    "parameters.f.value: must be a number");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"optimize": true}}})",
+                    "parameters.f: \"value\" is missing");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"value": 8, "optimise": true}}})",
+                    "parameters.f.optimise: unknown key");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"value": -1}}})",
+                    "f must be > 0");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"alpha": {"value": 95}}})",
+                    "alpha must lie in (0, 90)");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "reduction": {"dN": 0}})", "dN and dM must be >= 1");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"methd": "lm"}})", "solver.methd: unknown key");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"method": "newton"}})",
+                    "solver.method must be");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "plate": {"radius_mm": 3}})", "groove");
+}
+
+TEST(ConfigIoTest, NothingFree) {
+  std::string text = R"({"format": "lpcal-config/1", "parameters": {)";
+  for (int i = 0; i < kNumParams; ++i) {
+    text += std::string(i ? "," : "") + "\"" + ParamName(i) + "\": {\"value\": " +
+            std::to_string(DefaultParamValues()[i]) + ", \"optimize\": false}";
+  }
+  text += "}}";
+  ExpectConfigError(text.c_str(), "nothing to calibrate");
+}
+
+}  // namespace
+}  // namespace lpcal

@@ -1,0 +1,106 @@
+#include "solver/profile_cost.h"
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include "model/simulator.h"
+#include "solver/point_residual.h"
+
+namespace lpcal {
+namespace {
+
+// One simulated profile crossing grooves, at parameters a little off the truth so that
+// points sit on walls, bottoms, flats and blend zones.
+struct Fixture {
+  Fixture() {
+    SimulationOptions o = PresetOptions("detection-only");
+    o.profiles_per_scan = 9;
+    o.step_mm = 119.0 / 8;
+    o.plan.resize(2);
+    o.plan[1] = {"tilted", 110.0, 10.0, 5.0};
+    const SimulationOutput sim = Simulate(o);
+    const Scan& scan = sim.scans.scans[1];
+    pose = RigidFromPose(scan.poses[3].data());
+    const double* row = scan.Profile(3, o.width);
+    for (int c = 0; c < o.width; c += 7) {
+      if (std::isnan(row[c])) continue;
+      u.push_back(static_cast<uint16_t>(c));
+      v.push_back(row[c]);
+    }
+    params = o.truth;
+    params[kXSZ] += 0.7;
+    params[kRZSZ] += 0.3;
+    params[kF] += 0.05;
+    params[kK1] = 0.02;
+    params[kP1] = 0.001;
+  }
+  Rigid3<double> pose;
+  std::vector<uint16_t> u;
+  std::vector<double> v;
+  ParamVector params;
+  PlateGeometry plate;
+};
+
+TEST(ProfileCostTest, MatchesPointResidualValuesAndJacobians) {
+  Fixture f;
+  ASSERT_GT(f.u.size(), 50u);
+  for (double blend : {0.3, 0.01}) {
+    ProfileCost cost(f.plate, f.pose, f.u.data(), f.v.data(), static_cast<int>(f.u.size()), blend);
+    const int n = static_cast<int>(f.u.size());
+    std::vector<double> r(n), j0(n * 12), j1(n * 6), j2(n * 6);
+    const double* params[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                               f.params.data() + kPlateOffset};
+    double* jac[3] = {j0.data(), j1.data(), j2.data()};
+    ASSERT_TRUE(cost.Evaluate(params, r.data(), jac));
+    std::vector<double> r_only(n);
+    ASSERT_TRUE(cost.Evaluate(params, r_only.data(), nullptr));
+    for (int i = 0; i < n; ++i) {
+      std::unique_ptr<ceres::CostFunction> ref(
+          PointResidual::Create(f.plate, f.pose, f.u[i], f.v[i], blend));
+      double e, a0[12], a1[6], a2[6];
+      double* aj[3] = {a0, a1, a2};
+      ASSERT_TRUE(ref->Evaluate(params, &e, aj));
+      // Same arithmetic up to the order of operations: agreement to rounding.
+      EXPECT_NEAR(r[i], e, 1e-9);
+      EXPECT_NEAR(r_only[i], e, 1e-9);
+      for (int c = 0; c < 12; ++c) EXPECT_NEAR(j0[i * 12 + c], a0[c], 1e-7 * (1 + std::abs(a0[c])));
+      for (int c = 0; c < 6; ++c) {
+        EXPECT_NEAR(j1[i * 6 + c], a1[c], 1e-9 * (1 + std::abs(a1[c])));
+        EXPECT_NEAR(j2[i * 6 + c], a2[c], 1e-9 * (1 + std::abs(a2[c])));
+      }
+    }
+  }
+}
+
+// ceres::GradientChecker: the analytic Jacobian against central differences, for the
+// per-profile cost (the one the solver uses) and for the reference functor.
+TEST(ProfileCostTest, GradientChecker) {
+  Fixture f;
+  const double* params[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                             f.params.data() + kPlateOffset};
+  // GradientChecker differentiates by Ridders' method, whose first step is
+  // ridders_relative_initial_step_size * |x|: the default 1e-2 is 11 mm for Y_BR = 1153 mm,
+  // far wider than a groove. 1e-6 starts it at ~1 um, where the plate is smooth.
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-6;
+  // A wide blend keeps every point's neighbourhood smooth at the probe's steps. Precision
+  // 1e-3: components near 1e-6 (k2, theta at 0, stepped absolutely) carry ~1e-9 of rounding;
+  // a wrong term in the chain rule shows as an O(1) relative error.
+  ProfileCost cost(f.plate, f.pose, f.u.data(), f.v.data(), static_cast<int>(f.u.size()), 1.0);
+  ceres::GradientChecker checker(&cost, static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
+
+  std::unique_ptr<ceres::CostFunction> point(
+      PointResidual::Create(f.plate, f.pose, f.u[10], f.v[10], 1.0));
+  ceres::GradientChecker point_checker(point.get(),
+                                       static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  EXPECT_TRUE(point_checker.Probe(params, 1e-3, &results)) << results.error_log;
+}
+
+}  // namespace
+}  // namespace lpcal
