@@ -474,13 +474,20 @@ SimulationOutput Simulate(const SimulationOptions& o) {
     scan.id = o.plan[s].id;
     scan.poses.resize(n_prof);
     scan.v.assign(static_cast<size_t>(n_prof) * W, std::nan(""));
-    double offset[6];
+    // The scan's rigid error, as the sensor (the robot's tool point) sees it: a rotation
+    // about the sensor's origin (base axes) and a translation.
+    double offset[6] = {0, 0, 0, 0, 0, 0};
     for (int j = 0; j < 3; ++j) offset[j] = o.robot_translation_mm * normal(rng);
     for (int j = 3; j < 6; ++j) offset[j] = o.robot_rotation_deg * normal(rng);
+    Rigid3<double> error_rotation{};
+    RotationFromXyzFixedDeg(offset[3], offset[4], offset[5], error_rotation.R);
     for (int i = 0; i < n_prof; ++i) {
       Pose6& pose = scan.poses[i];
-      pose = out.true_poses[s][i];
-      for (int j = 0; j < 6; ++j) pose[j] += offset[j];
+      const Rigid3<double> base_from_sensor =
+          Compose(RigidFromPose(out.true_poses[s][i].data()), flange_from_sensor);
+      Rigid3<double> recorded = Compose(error_rotation, base_from_sensor);
+      for (int j = 0; j < 3; ++j) recorded.t[j] = base_from_sensor.t[j] + offset[j];
+      PoseFromRigid(Compose(recorded, sensor_from_flange), pose.data());
       for (int j = 0; j < 3; ++j) pose[j] += o.robot_jitter_mm * normal(rng);
       const ProfileResult& r = results[static_cast<size_t>(s) * n_prof + i];
       double* row = scan.Profile(i, W);

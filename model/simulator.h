@@ -12,8 +12,11 @@
 // line cross it (an occlusion edge; a real detector would see two peaks).
 //
 // Then noise: v += N(0, sigma_v); optional gross outliers (v += U(-a, a)) and dropouts;
-// the recorded pose = true pose + a per-scan offset N(0, s_t) mm / N(0, s_r) deg added to the
-// six numbers, + per-profile N(0, s_j) mm jitter of the translation. The physics uses the
+// the recorded flange pose is off the true one by a per-scan rigid error that moves the
+// sensor's origin (the robot's tool point) by N(0, s_t) mm per axis and turns the sensor
+// about that origin by N(0, s_r) deg per axis (base axes, xyz_fixed), plus per-profile
+// N(0, s_j) mm jitter of the flange translation; "0.1 mm" is thus the tool point's
+// positioning error, as in the paper's GUM budget (u_robot per axis). The physics uses the
 // true pose, the file the recorded one. One seed drives every random choice; the physics
 // is independent of the thread count and the noise is drawn in one fixed order.
 //

@@ -75,7 +75,8 @@ TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
 TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
   const SimRun r = CalibrateSim("paper", 30, 3);
   EXPECT_LE(r.result.dev_mm, r.dev_truth.dev_mm);
-  EXPECT_LT(r.result.dev_mm, r.options.dev_max_mm);
+  // ...but not far below: the per-scan errors are not parameters (at most ~20 % of the DEV).
+  EXPECT_GT(r.result.dev_mm, 0.8 * r.dev_truth.dev_mm);
   // Translations scatter by 0.3-0.5 mm here (MODEL-NOTES); 2 mm is far beyond that and far
   // below the Table A1 start (5.8 mm off in Y_SZ).
   EXPECT_LT(MaxAbs(r.result.values, PaperTruth(), {kXSZ, kYSZ, kZSZ}), 2.0);

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -71,6 +73,12 @@ int RunSimulate(int argc, char** argv) {
   const Observations obs = BuildObservations(sim.scans, config.clip, config.reduction);
   const DevSummary dev_truth = ExactDev(obs, o.truth, config);
 
+  // DEV_max is a cell's acceptance threshold (the paper's 0.11 mm for its robot). A simulated
+  // cell whose own noise floor (the DEV at the truth) is near or above it gets
+  // 1.2 x that floor, rounded up to 0.01 mm, so that the status says whether the fit reached
+  // the noise floor, not whether the simulated robot is better than the paper's.
+  config.dev_max_mm = std::max(config.dev_max_mm, std::ceil(120.0 * dev_truth.dev_mm) / 100.0);
+
   nlohmann::ordered_json truth = ParametersResultJson(o.truth, config.optimize, dev_truth.dev_mm);
   truth["simulation"] = {{"preset", args.Get("preset")},
                          {"seed", o.seed},
@@ -91,9 +99,16 @@ int RunSimulate(int argc, char** argv) {
                   "parameters";
   WriteScansFile(sim.scans, scans_path);
   WriteJsonFile(truth, truth_path);
-  WriteJsonFile(ConfigToJson(config), config_path);
-  std::fprintf(stderr, "DEV of the data at the true parameters: %.5f mm\nwrote %s, %s, %s\n",
-               dev_truth.dev_mm, scans_path.c_str(), truth_path.c_str(), config_path.c_str());
+  nlohmann::ordered_json config_json = ConfigToJson(config);
+  config_json["comment"] = "written by lpcal simulate: Table A1 initial values; theta, cU, cV, k2, "
+                           "dU, dV fixed at the truth; dev_max_mm = max(0.11, 1.2 x the DEV of the "
+                           "data at the truth)";
+  WriteJsonFile(config_json, config_path);
+  std::fprintf(stderr,
+               "DEV of the data at the true parameters: %.5f mm (config dev_max_mm %.2f)\n"
+               "wrote %s, %s, %s\n",
+               dev_truth.dev_mm, config.dev_max_mm, scans_path.c_str(), truth_path.c_str(),
+               config_path.c_str());
   return 0;
 }
 
