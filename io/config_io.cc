@@ -165,7 +165,8 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     r.KnownKeys(s, pl, {"method", "blend_schedule_mm", "loss", "huber_scale_mm", "huber_auto_factor",
                         "huber_min_scale_mm", "max_iterations_per_stage", "function_tolerance",
                         "parameter_tolerance", "gradient_tolerance",
-                        "early_stage_function_tolerance", "threads", "dev_every_iteration"});
+                        "early_stage_function_tolerance", "threads", "dev_every_iteration",
+                        "linear_solver", "stage_profile_stride"});
     LmOptions& lm = o->lm;
     r.IfPresent(s, "method", pl, [&](const ojson& v, const std::string& p) { o->method = r.String(v, p); });
     r.IfPresent(s, "blend_schedule_mm", pl, [&](const ojson& v, const std::string& p) {
@@ -173,6 +174,13 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
       lm.blend_schedule_mm.clear();
       for (size_t k = 0; k < v.size(); ++k) {
         lm.blend_schedule_mm.push_back(r.Number(v[k], p + "[" + std::to_string(k) + "]"));
+      }
+    });
+    r.IfPresent(s, "stage_profile_stride", pl, [&](const ojson& v, const std::string& p) {
+      if (!v.is_array()) r.Fail(p, "must be an array of whole numbers");
+      lm.stage_profile_stride.clear();
+      for (size_t k = 0; k < v.size(); ++k) {
+        lm.stage_profile_stride.push_back(r.Integer(v[k], p + "[" + std::to_string(k) + "]"));
       }
     });
     r.IfPresent(s, "loss", pl, [&](const ojson& v, const std::string& p) { lm.loss = r.String(v, p); });
@@ -184,6 +192,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     r.IfPresent(s, "parameter_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.parameter_tolerance = r.Number(v, p); });
     r.IfPresent(s, "gradient_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.gradient_tolerance = r.Number(v, p); });
     r.IfPresent(s, "early_stage_function_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.early_stage_function_tolerance = r.Number(v, p); });
+    r.IfPresent(s, "linear_solver", pl, [&](const ojson& v, const std::string& p) { lm.linear_solver = r.String(v, p); });
     r.IfPresent(s, "threads", pl, [&](const ojson& v, const std::string& p) { lm.threads = r.Integer(v, p); });
     r.IfPresent(s, "dev_every_iteration", pl, [&](const ojson& v, const std::string& p) { lm.dev_every_iteration = r.Bool(v, p); });
   });
@@ -259,6 +268,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
   j["dev_max_mm"] = o.dev_max_mm;
   j["solver"] = {{"method", o.method},
                  {"blend_schedule_mm", o.lm.blend_schedule_mm},
+                 {"stage_profile_stride", o.lm.stage_profile_stride},
                  {"loss", o.lm.loss},
                  {"huber_scale_mm", o.lm.huber_scale_mm},
                  {"huber_auto_factor", o.lm.huber_auto_factor},
@@ -268,6 +278,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"parameter_tolerance", o.lm.parameter_tolerance},
                  {"gradient_tolerance", o.lm.gradient_tolerance},
                  {"early_stage_function_tolerance", o.lm.early_stage_function_tolerance},
+                 {"linear_solver", o.lm.linear_solver},
                  {"threads", o.lm.threads},
                  {"dev_every_iteration", o.lm.dev_every_iteration}};
   return j;

@@ -60,6 +60,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
   for (const StageRecord& s : r.stages) {
     stages.push_back({{"blend_mm", s.blend_mm},
                       {"huber_scale_mm", s.huber_scale_mm},
+                      {"profile_stride", s.profile_stride},
                       {"iterations", s.iterations},
                       {"termination", s.termination},
                       {"dev_mm", NumberOrNull(s.dev_mm)}});
@@ -82,7 +83,16 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                      {"command", provenance.command}};
   ojson per_iteration = ojson::array();
   for (const IterationRecord& h : r.history) per_iteration.push_back(h.seconds);
+  ojson stage_times = ojson::array();
+  for (const StageRecord& s : r.stages) {
+    stage_times.push_back({{"total_s", s.seconds},
+                           {"residuals_s", s.seconds_residuals},
+                           {"jacobians_s", s.seconds_jacobians},
+                           {"linear_solver_s", s.seconds_linear_solver},
+                           {"minimizer_s", s.seconds_minimizer}});
+  }
   j["timing"] = {{"setup_s", r.seconds_setup},
+                 {"stages", stage_times},
                  {"solve_s", r.seconds_solve},
                  {"total_s", r.seconds_total},
                  {"iteration_end_s", per_iteration}};

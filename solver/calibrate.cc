@@ -72,13 +72,16 @@ class ProgressCallback : public ceres::IterationCallback {
 CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
     : obs_(obs), options_(options), values_(options.values) {}
 
-std::unique_ptr<ceres::Problem> CalibrationProblem::Build(double blend, ceres::LossFunction* loss) {
+std::unique_ptr<ceres::Problem> CalibrationProblem::Build(double blend, ceres::LossFunction* loss,
+                                                         int profile_stride) {
+  CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   auto problem = std::make_unique<ceres::Problem>(po);
-  for (const ProfileObservation& p : obs_.profiles) {
+  for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
+    const ProfileObservation& p = obs_.profiles[k];
     problem->AddResidualBlock(
         new ProfileCost(options_.plate, p.base_from_flange, obs_.u.data() + p.begin,
                         obs_.v.data() + p.begin, static_cast<int>(p.end - p.begin), blend),
@@ -158,12 +161,19 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
       stage.huber_scale_mm = scale;
       loss = std::make_unique<ceres::HuberLoss>(scale);
     }
-    std::unique_ptr<ceres::Problem> problem = cp.Build(blend, loss.get());
+    // Wide stages only bring the fit into the basin: a subset of the profiles is enough.
+    const int stride = s < options.lm.stage_profile_stride.size()
+                           ? std::max(1, options.lm.stage_profile_stride[s])
+                           : 1;
+    const int usable_stride =
+        static_cast<size_t>(stride) * 4 * kNumParams > obs.profiles.size() ? 1 : stride;
+    stage.profile_stride = usable_stride;
+    std::unique_ptr<ceres::Problem> problem = cp.Build(blend, loss.get(), usable_stride);
 
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    CHECK(ceres::StringToLinearSolverType(options.lm.linear_solver, &so.linear_solver_type));
     so.num_threads = threads;
     so.max_num_iterations = options.lm.max_iterations_per_stage;
     so.function_tolerance =
@@ -196,6 +206,10 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     }
     stage.dev_mm = ExactDev(obs, cp.values(), options).dev_mm;
     stage.seconds = SecondsSince(ts);
+    stage.seconds_residuals = summary.residual_evaluation_time_in_seconds;
+    stage.seconds_jacobians = summary.jacobian_evaluation_time_in_seconds;
+    stage.seconds_linear_solver = summary.linear_solver_time_in_seconds;
+    stage.seconds_minimizer = summary.minimizer_time_in_seconds;
     result.stages.push_back(stage);
   }
   result.seconds_solve = SecondsSince(t0) - result.seconds_setup;

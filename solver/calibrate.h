@@ -28,8 +28,10 @@ class CalibrationProblem {
  public:
   CalibrationProblem(const Observations& obs, const CalibrationOptions& options);
 
-  // A problem at blend width `blend` with `loss` (not owned; may be null) on every block.
-  std::unique_ptr<ceres::Problem> Build(double blend, ceres::LossFunction* loss);
+  // A problem at blend width `blend` with `loss` (not owned; may be null) on every block,
+  // over every `profile_stride`-th profile.
+  std::unique_ptr<ceres::Problem> Build(double blend, ceres::LossFunction* loss,
+                                        int profile_stride = 1);
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }
@@ -56,10 +58,16 @@ struct IterationRecord {
 struct StageRecord {
   double blend_mm = 0.0;
   double huber_scale_mm = 0.0;  // 0: no loss
+  int profile_stride = 1;       // every n-th profile was used in this stage
   int iterations = 0;
   std::string termination;
   double dev_mm = 0.0;
   double seconds = 0.0;
+  // Ceres' own breakdown of the stage.
+  double seconds_residuals = 0.0;
+  double seconds_jacobians = 0.0;
+  double seconds_linear_solver = 0.0;
+  double seconds_minimizer = 0.0;
 };
 
 struct CalibrationResult {

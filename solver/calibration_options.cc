@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <ceres/types.h>
+
 namespace lpcal {
 
 CalibrationOptions::CalibrationOptions() {
@@ -44,6 +46,17 @@ std::string CalibrationOptions::Check() const {
       break;
     }
   }
+  for (int stride : lm.stage_profile_stride) {
+    if (stride < 1) {
+      err << "solver.stage_profile_stride: every stride must be >= 1; ";
+      break;
+    }
+  }
+  if (!lm.stage_profile_stride.empty() &&
+      lm.stage_profile_stride.back() != 1 &&
+      lm.stage_profile_stride.size() >= lm.blend_schedule_mm.size()) {
+    err << "solver.stage_profile_stride: the final stage must use every profile (stride 1); ";
+  }
   if (lm.loss != "huber" && lm.loss != "none") err << "solver.loss must be \"huber\" or \"none\"; ";
   if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) || !(lm.huber_scale_mm >= 0.0)) {
     err << "solver: Huber scale settings must be positive; ";
@@ -52,6 +65,13 @@ std::string CalibrationOptions::Check() const {
   if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||
       !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0)) {
     err << "solver tolerances must be > 0; ";
+  }
+  ceres::LinearSolverType solver_type;
+  if (!ceres::StringToLinearSolverType(lm.linear_solver, &solver_type) ||
+      (solver_type != ceres::DENSE_NORMAL_CHOLESKY && solver_type != ceres::DENSE_QR &&
+       solver_type != ceres::CGNR && solver_type != ceres::SPARSE_NORMAL_CHOLESKY)) {
+    err << "solver.linear_solver must be DENSE_NORMAL_CHOLESKY, DENSE_QR, CGNR or "
+           "SPARSE_NORMAL_CHOLESKY; ";
   }
   if (lm.threads < 0) err << "solver.threads must be >= 0; ";
   if (!(dev_max_mm > 0.0)) err << "dev_max_mm must be > 0; ";

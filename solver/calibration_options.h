@@ -40,7 +40,12 @@ struct LmOptions {
   // Blend width b of the smooth plate (model/plate.h) per stage, wide to fine. Wide stages
   // let points that straddle a groove edge pull the fit without stalling on the kink; the
   // last stage's b/4 bias touches only a band of ~b/1.33 mm at each edge.
-  std::vector<double> blend_schedule_mm = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003};
+  std::vector<double> blend_schedule_mm = {1.0, 0.3, 0.05, 0.005};
+  // Per stage, every n-th profile is used (missing entries: 1). The wide stages only bring
+  // the fit into the basin of the minimum, which a subset of the profiles locates as well;
+  // the final stages always use every point. A stride is reduced to 1 when it would leave
+  // fewer than 4 profiles per free parameter.
+  std::vector<int> stage_profile_stride = {16, 4, 1, 1};
   // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
   // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at
   // least huber_min_scale_mm. With Gaussian detection noise 3 sigma leaves >99 % of points in
@@ -50,10 +55,15 @@ struct LmOptions {
   double huber_auto_factor = 3.0;
   double huber_min_scale_mm = 0.02;
   int max_iterations_per_stage = 100;
-  double function_tolerance = 1e-10;  // relative cost change (final stage)
+  // Relative cost change that ends the final stage. 1e-9 of the cost is, at 4 M points and the
+  // paper's noise, a parameter step of ~0.03 standard deviations: converged for any use.
+  double function_tolerance = 1e-9;
   double parameter_tolerance = 1e-10;
   double gradient_tolerance = 1e-14;
   double early_stage_function_tolerance = 1e-6;
+  // Ceres' linear solver (ceres::LinearSolverType names). DENSE_NORMAL_CHOLESKY measured
+  // fastest here (docs/validation.md); CGNR needs no dense Jacobian (less memory).
+  std::string linear_solver = "DENSE_NORMAL_CHOLESKY";
   int threads = 0;  // 0: all cores
   bool dev_every_iteration = true;  // exact DEV in the per-iteration log (one extra pass)
 };

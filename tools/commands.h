@@ -17,6 +17,7 @@ int RunCalibrate(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
 int RunBench(int argc, char** argv);
 int RunInitConfig(int argc, char** argv);
+int RunCompare(int argc, char** argv);
 
 // The parameter table: name, unit, initial, final, [truth, final - truth], free or fixed.
 void PrintParameterTable(std::FILE* out, const CalibrationResult& result, const ParamVector* truth);
