@@ -119,6 +119,18 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   result.optimized = options.optimize;
   result.points_in_data = scans.NumPoints();
 
+  // Directions that the model cannot observe whatever the data (the algebra of the chain):
+  const ParamFlags& free = options.optimize;
+  if (free[kF] && free[kDU] && free[kDV]) {
+    result.warnings.push_back(
+        "f, dU and dV enter the model only as dU/f and dV/f: with all three free one direction "
+        "is exactly unobservable; fix dU and dV at the camera's pixel pitch");
+  }
+  if (free[kTheta] && free[kRXSZ] && free[kRYSZ] && free[kRZSZ]) {
+    result.warnings.push_back(
+        "theta turns {S} about Z_S, which the hand-eye rotation reproduces exactly: with both "
+        "free one direction is unobservable; fix theta (the paper's 280 % std of theta)");
+  }
   const Observations obs = BuildObservations(scans, options.clip, options.reduction);
   result.points_used = obs.NumPoints();
   result.profiles_used = obs.profiles.size();

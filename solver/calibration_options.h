@@ -44,7 +44,7 @@ struct LmOptions {
   // Per stage, every n-th profile is used (missing entries: 1). The wide stages only bring
   // the fit into the basin of the minimum, which a subset of the profiles locates as well;
   // the final stages always use every point. A stride is reduced to 1 when it would leave
-  // fewer than 4 profiles per free parameter.
+  // fewer than 4 profiles per parameter.
   std::vector<int> stage_profile_stride = {16, 4, 1, 1};
   // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
   // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at

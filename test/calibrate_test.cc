@@ -93,8 +93,20 @@ TEST(CalibrateTest, EverythingFreeEndsCleanly) {
   o.lm.max_iterations_per_stage = 30;
   o.lm.dev_every_iteration = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
-  EXPECT_TRUE(r.converged || !r.warnings.empty());
-  EXPECT_TRUE(std::isfinite(r.dev_mm));
+  // The two exactly unobservable directions are named up front.
+  auto has = [&](const char* text) {
+    for (const std::string& w : r.warnings) {
+      if (w.find(text) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(has("dU/f and dV/f"));
+  EXPECT_TRUE(has("theta turns {S} about Z_S"));
+  // And the fit is still a fit: as good as the truth on its own data (it has more freedom).
+  const Observations obs = BuildObservations(sim.scans, o.clip, o.reduction);
+  const double dev_truth = ExactDev(obs, so.truth, o).dev_mm;
+  ASSERT_TRUE(std::isfinite(r.dev_mm));
+  EXPECT_LE(r.dev_mm, dev_truth * 1.001);
   for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
 }
 

@@ -137,6 +137,31 @@ TEST(ProfilometerTest, SensorFromCameraMatchesChain) {
   EXPECT_NEAR(pc[1] / pc[2], x, 1e-12);
 }
 
+// The frame chain with poses simple enough to compute by hand:
+//   P_S at u = cU, v = cV is {S}'s origin (0, 0, 0);
+//   flange_from_sensor: t = (10, 20, 30), Rz(90)      -> P_Z = (10, 20, 30)
+//   base_from_flange:   t = (100, 0, 0),  Rx(180)     -> P_B = (110, -20, -30)
+//   base_from_plate:    t = (100, -20, -40), Rz(90)   -> P_R = Rz(-90) (10, 0, 10) = (0, -10, 10)
+// and a second pixel whose P_S is known from HandComputedPoint's numbers.
+TEST(TransformChainTest, HandComputedChain) {
+  ParamVector p = DefaultParamValues();
+  p[kCU] = 329.0;
+  p[kCV] = 247.0;
+  const double he[6] = {10, 20, 30, 0, 0, 90};
+  const double plate[6] = {100, -20, -40, 0, 0, 90};
+  const double robot[6] = {100, 0, 0, 180, 0, 0};
+  const Rigid3<double> base_from_flange = RigidFromPose(robot);
+  double pr[3];
+  PlatePointFromPixel<double>(p.data(), he, plate, base_from_flange, 329.0, 247.0, pr);
+  EXPECT_NEAR(pr[0], 0.0, 1e-12);
+  EXPECT_NEAR(pr[1], -10.0, 1e-12);
+  EXPECT_NEAR(pr[2], 10.0, 1e-12);
+  // Deviation from the exact plate: (0, -10) is in the central x-groove (x = 0): Ref = -6.5,
+  // e = -6.5 - 10.
+  const PlateGeometry g;
+  EXPECT_NEAR(PlateDeviation(g, pr, 0.0), -16.5, 1e-12);
+}
+
 TEST(ParametersTest, NamesAndNearest) {
   EXPECT_EQ(FindParam("RZ_SZ").value(), kRZSZ);
   EXPECT_FALSE(FindParam("rz_sz").has_value());

@@ -33,6 +33,17 @@ int RunCompare(int argc, char** argv) {
   std::printf("\nlargest difference: translations %.4f mm, rotations %.4f deg\n",
               std::max(max_abs(kXSZ, kRXSZ), max_abs(kXBR, kRXBR)),
               std::max(max_abs(kRXSZ, kXBR), max_abs(kRXBR, kNumParams)));
+  // DEVs, when both files are results that carry one.
+  const auto ja = ReadJsonFile(args.Get("result"));
+  const auto jb = ReadJsonFile(args.Get("reference"));
+  auto dev = [](const nlohmann::ordered_json& j) {
+    auto it = j.find("dev_mm");
+    return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");
+  };
+  const double da = dev(ja), db = dev(jb);
+  if (std::isfinite(da) && std::isfinite(db)) {
+    std::printf("DEV: result %.6f mm, reference %.6f mm, ratio %.5f\n", da, db, da / db);
+  }
   return 0;
 }
 
