@@ -166,7 +166,9 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
                         "huber_min_scale_mm", "max_iterations_per_stage", "function_tolerance",
                         "parameter_tolerance", "gradient_tolerance",
                         "early_stage_function_tolerance", "threads", "dev_every_iteration",
-                        "linear_solver", "stage_profile_stride"});
+                        "linear_solver", "stage_profile_stride", "blur_schedule_mm",
+                        "blur_profile_stride", "coarse_stage_function_tolerance",
+                        "final_stage_gated"});
     LmOptions& lm = o->lm;
     r.IfPresent(s, "method", pl, [&](const ojson& v, const std::string& p) { o->method = r.String(v, p); });
     r.IfPresent(s, "blend_schedule_mm", pl, [&](const ojson& v, const std::string& p) {
@@ -192,6 +194,16 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     r.IfPresent(s, "parameter_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.parameter_tolerance = r.Number(v, p); });
     r.IfPresent(s, "gradient_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.gradient_tolerance = r.Number(v, p); });
     r.IfPresent(s, "early_stage_function_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.early_stage_function_tolerance = r.Number(v, p); });
+    r.IfPresent(s, "blur_schedule_mm", pl, [&](const ojson& v, const std::string& p) {
+      if (!v.is_array()) r.Fail(p, "must be an array of half-widths in mm");
+      lm.blur_schedule_mm.clear();
+      for (size_t k = 0; k < v.size(); ++k) {
+        lm.blur_schedule_mm.push_back(r.Number(v[k], p + "[" + std::to_string(k) + "]"));
+      }
+    });
+    r.IfPresent(s, "coarse_stage_function_tolerance", pl, [&](const ojson& v, const std::string& p) { lm.coarse_stage_function_tolerance = r.Number(v, p); });
+    r.IfPresent(s, "final_stage_gated", pl, [&](const ojson& v, const std::string& p) { lm.final_stage_gated = r.Bool(v, p); });
+    r.IfPresent(s, "blur_profile_stride", pl, [&](const ojson& v, const std::string& p) { lm.blur_profile_stride = r.Integer(v, p); });
     r.IfPresent(s, "linear_solver", pl, [&](const ojson& v, const std::string& p) { lm.linear_solver = r.String(v, p); });
     r.IfPresent(s, "threads", pl, [&](const ojson& v, const std::string& p) { lm.threads = r.Integer(v, p); });
     r.IfPresent(s, "dev_every_iteration", pl, [&](const ojson& v, const std::string& p) { lm.dev_every_iteration = r.Bool(v, p); });
@@ -269,7 +281,10 @@ ojson ConfigToJson(const CalibrationOptions& o) {
   j["solver"] = {{"method", o.method},
                  {"blend_schedule_mm", o.lm.blend_schedule_mm},
                  {"stage_profile_stride", o.lm.stage_profile_stride},
+                 {"blur_schedule_mm", o.lm.blur_schedule_mm},
+                 {"blur_profile_stride", o.lm.blur_profile_stride},
                  {"loss", o.lm.loss},
+                 {"final_stage_gated", o.lm.final_stage_gated},
                  {"huber_scale_mm", o.lm.huber_scale_mm},
                  {"huber_auto_factor", o.lm.huber_auto_factor},
                  {"huber_min_scale_mm", o.lm.huber_min_scale_mm},
@@ -278,6 +293,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"parameter_tolerance", o.lm.parameter_tolerance},
                  {"gradient_tolerance", o.lm.gradient_tolerance},
                  {"early_stage_function_tolerance", o.lm.early_stage_function_tolerance},
+                 {"coarse_stage_function_tolerance", o.lm.coarse_stage_function_tolerance},
                  {"linear_solver", o.lm.linear_solver},
                  {"threads", o.lm.threads},
                  {"dev_every_iteration", o.lm.dev_every_iteration}};

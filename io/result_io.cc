@@ -59,10 +59,14 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
   ojson stages = ojson::array();
   for (const StageRecord& s : r.stages) {
     stages.push_back({{"blend_mm", s.blend_mm},
+                      {"blur_mm", s.blur_mm},
+                      {"extrinsics_only", s.extrinsics_only},
                       {"huber_scale_mm", s.huber_scale_mm},
                       {"profile_stride", s.profile_stride},
+                      {"gate_mm", s.gate_mm},
                       {"iterations", s.iterations},
                       {"termination", s.termination},
+                      {"message", s.message},
                       {"dev_mm", NumberOrNull(s.dev_mm)}});
   }
   j["solver"] = {{"method", r.method}, {"iterations", r.iterations}, {"stages", stages}};
@@ -71,6 +75,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
     history.push_back({{"stage", h.stage},
                        {"iteration", h.iteration},
                        {"blend_mm", h.blend_mm},
+                       {"blur_mm", h.blur_mm},
                        {"cost", h.cost},
                        {"dev_mm", NumberOrNull(h.dev_mm)}});
   }

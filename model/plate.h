@@ -108,6 +108,64 @@ T PlateHeight(const PlateGeometry& g, const T& x, const T& y, double blend) {
   return SmoothMin(SmoothMin(cx, cy, blend), T(0.0), blend);
 }
 
+// The coarse surface for the first stages of a fit from far initial values: each groove
+// profile p(d) = min(0, c(d)) box-blurred over +-blur mm, the two axes added:
+//   P(a) = 1/(2 s) * integral_{a-s}^{a+s} p,      Ref_s(x, y) = P_x(x) + P_y(y).
+// With s = pitch / 2 the evenly spaced grooves blur to a constant and only the larger central
+// grooves remain: a basin as wide as the plate's central trough, with no aliasing to a
+// neighbouring groove. P is C1 (P' = (p(a+s) - p(a-s)) / 2s) and exact in closed form:
+// int_0^t p = (r-h) t - (t sqrt(r^2 - t^2) + r^2 asin(t/r)) / 2 for |t| <= w.
+template <typename T>
+T BlurredGrooveProfile(const PlateGeometry& g, const T& a, int max_index, double blur) {
+  using std::asin;
+  using std::sqrt;
+  T sum(0.0);
+  if (max_index < 0) return sum;
+  const double av = ScalarValue(a);
+  const double reach = blur + g.GrooveHalfWidth(true);
+  const int k_lo = std::max(-max_index, static_cast<int>(std::ceil((av - reach) / g.pitch)));
+  const int k_hi = std::min(max_index, static_cast<int>(std::floor((av + reach) / g.pitch)));
+  for (int k = k_lo; k <= k_hi; ++k) {
+    const bool central = (k == 0);
+    const double r = central ? g.central_radius : g.radius;
+    const double h = central ? g.central_depth : g.depth;
+    const double w = g.GrooveHalfWidth(central);
+    auto integral = [&](const T& t_raw) {  // int_0^clip(t) p
+      const double tv = ScalarValue(t_raw);
+      const T t = tv > w ? T(w) : (tv < -w ? T(-w) : t_raw);
+      return T(r - h) * t - T(0.5) * (t * sqrt(T(r * r) - t * t) + T(r * r) * asin(t / r));
+    };
+    const T d = a - T(k * g.pitch);
+    sum += integral(d + T(blur)) - integral(d - T(blur));
+  }
+  return sum / (2.0 * blur);
+}
+
+template <typename T>
+T BlurredPlateHeight(const PlateGeometry& g, const T& x, const T& y, double blur) {
+  return BlurredGrooveProfile(g, x, g.MaxIndexX(), blur) +
+         BlurredGrooveProfile(g, y, g.MaxIndexY(), blur);
+}
+
+// Which surface a residual compares with: exact (both widths 0), smooth (blend > 0) or
+// coarse (blur > 0).
+struct PlateSurface {
+  PlateSurface(double blend = 0.0) : blend_mm(blend) {}  // NOLINT: a blend width converts
+  static PlateSurface Blurred(double blur) {
+    PlateSurface s;
+    s.blur_mm = blur;
+    return s;
+  }
+  double blend_mm = 0.0;
+  double blur_mm = 0.0;
+};
+
+template <typename T>
+T PlateHeight(const PlateGeometry& g, const T& x, const T& y, const PlateSurface& surface) {
+  if (surface.blur_mm > 0.0) return BlurredPlateHeight(g, x, y, surface.blur_mm);
+  return PlateHeight(g, x, y, surface.blend_mm);
+}
+
 inline double ExactPlateHeight(const PlateGeometry& g, double x, double y) {
   return PlateHeight<double>(g, x, y, 0.0);
 }

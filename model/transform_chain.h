@@ -39,10 +39,10 @@ void PlatePointFromPixel(const T* intrinsics, const T* flange_from_sensor_pose,
         point_in_sensor, point_in_plate);
 }
 
-// e = Ref_b(X_R, Y_R) - Z_R (blend <= 0: exact plate).
+// e = Ref(X_R, Y_R) - Z_R on the exact, smooth or coarse plate (model/plate.h).
 template <typename T>
-T PlateDeviation(const PlateGeometry& plate, const T* point_in_plate, double blend) {
-  return PlateHeight(plate, point_in_plate[0], point_in_plate[1], blend) - point_in_plate[2];
+T PlateDeviation(const PlateGeometry& plate, const T* point_in_plate, const PlateSurface& surface) {
+  return PlateHeight(plate, point_in_plate[0], point_in_plate[1], surface) - point_in_plate[2];
 }
 
 }  // namespace lpcal

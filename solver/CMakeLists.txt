@@ -7,5 +7,5 @@ target_link_libraries(lpcal_solver PUBLIC lpcal_model Ceres::ceres glog::glog
 install(TARGETS lpcal_solver EXPORT lpcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES calibrate.h calibration_options.h deviation.h observations.h point_residual.h
-              profile_cost.h reconstruct.h
+              point_loss.h profile_cost.h reconstruct.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpcal/solver)

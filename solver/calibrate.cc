@@ -36,16 +36,17 @@ double RobustSigma(std::vector<double> e) {
 class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
-                   double blend, Clock::time_point t0, CalibrationResult* result,
+                   const PlateSurface& surface, Clock::time_point t0, CalibrationResult* result,
                    const IterationCallbackFn& fn)
-      : problem_(problem), options_(options), stage_(stage), blend_(blend), t0_(t0),
+      : problem_(problem), options_(options), stage_(stage), surface_(surface), t0_(t0),
         result_(result), fn_(fn) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     IterationRecord r;
     r.stage = stage_;
     r.iteration = summary.iteration;
-    r.blend_mm = blend_;
+    r.blend_mm = surface_.blend_mm;
+    r.blur_mm = surface_.blur_mm;
     r.cost = summary.cost;
     r.dev_mm = std::nan("");
     if (options_.lm.dev_every_iteration) {
@@ -61,7 +62,7 @@ class ProgressCallback : public ceres::IterationCallback {
   CalibrationProblem* problem_;
   const CalibrationOptions& options_;
   const int stage_;
-  const double blend_;
+  const PlateSurface surface_;
   const Clock::time_point t0_;
   CalibrationResult* result_;
   const IterationCallbackFn& fn_;
@@ -72,11 +73,11 @@ class ProgressCallback : public ceres::IterationCallback {
 CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
     : obs_(obs), options_(options), values_(options.values) {}
 
-std::unique_ptr<ceres::Problem> CalibrationProblem::Build(double blend, ceres::LossFunction* loss,
-                                                         int profile_stride) {
+std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
+                                                         const PointLoss& loss,
+                                                         int profile_stride, bool extrinsics_only) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   auto problem = std::make_unique<ceres::Problem>(po);
@@ -84,8 +85,8 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(double blend, ceres::L
     const ProfileObservation& p = obs_.profiles[k];
     problem->AddResidualBlock(
         new ProfileCost(options_.plate, p.base_from_flange, obs_.u.data() + p.begin,
-                        obs_.v.data() + p.begin, static_cast<int>(p.end - p.begin), blend),
-        loss, intrinsics(), hand_eye(), plate());
+                        obs_.v.data() + p.begin, static_cast<int>(p.end - p.begin), surface, loss),
+        nullptr, intrinsics(), hand_eye(), plate());
   }
   struct Block {
     double* data;
@@ -96,7 +97,8 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(double blend, ceres::L
                          Block{plate(), kPlateOffset, kPoseSize}}) {
     std::vector<int> fixed;
     for (int i = 0; i < b.size; ++i) {
-      if (!options_.optimize[b.offset + i]) fixed.push_back(i);
+      const bool hold = extrinsics_only && b.offset == kIntrinsicOffset;
+      if (hold || !options_.optimize[b.offset + i]) fixed.push_back(i);
     }
     if (static_cast<int>(fixed.size()) == b.size) {
       problem->SetParameterBlockConstant(b.data);
@@ -153,34 +155,55 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   const int threads = options.lm.threads > 0
                           ? options.lm.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto& schedule = options.lm.blend_schedule_mm;
+  // The stages: coarse (blurred plate, intrinsics held), then smooth of decreasing blend.
+  struct StagePlan {
+    PlateSurface surface;
+    int stride;
+    bool extrinsics_only;
+  };
+  std::vector<StagePlan> plan;
+  for (double blur : options.lm.blur_schedule_mm) {
+    plan.push_back({PlateSurface::Blurred(blur), options.lm.blur_profile_stride, true});
+  }
+  for (size_t k = 0; k < options.lm.blend_schedule_mm.size(); ++k) {
+    const int stride =
+        k < options.lm.stage_profile_stride.size() ? options.lm.stage_profile_stride[k] : 1;
+    plan.push_back({PlateSurface(options.lm.blend_schedule_mm[k]), stride, false});
+  }
   bool usable = true;
   bool final_converged = false;
-  for (size_t s = 0; s < schedule.size() && usable; ++s) {
+  for (size_t s = 0; s < plan.size() && usable; ++s) {
     const Clock::time_point ts = Clock::now();
-    const double blend = schedule[s];
-    const bool last = (s + 1 == schedule.size());
+    const PlateSurface& surface = plan[s].surface;
+    const bool last = (s + 1 == plan.size());
     StageRecord stage;
-    stage.blend_mm = blend;
-    std::unique_ptr<ceres::LossFunction> loss;
-    if (options.lm.loss == "huber") {
+    stage.blend_mm = surface.blend_mm;
+    stage.blur_mm = surface.blur_mm;
+    stage.extrinsics_only = plan[s].extrinsics_only;
+    // The final stage minimizes the squares the gate accepts (the reported DEV itself).
+    PointLoss loss = PointLoss::Squared();
+    if (last && options.lm.final_stage_gated) {
+      const DevSummary gate = ExactDev(obs, cp.values(), options);
+      stage.gate_mm = gate.gate_mm;
+      loss = PointLoss::Gated(gate.gate_mm);
+    } else if (options.lm.loss == "huber") {
       double scale = options.lm.huber_scale_mm;
       if (scale <= 0.0) {
         const double sigma =
-            RobustSigma(PlateResiduals(obs, cp.values(), options.plate, blend, threads));
+            RobustSigma(PlateResiduals(obs, cp.values(), options.plate, surface, threads));
         scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
       }
       stage.huber_scale_mm = scale;
-      loss = std::make_unique<ceres::HuberLoss>(scale);
+      loss = PointLoss::Huber(scale);
     }
-    // Wide stages only bring the fit into the basin: a subset of the profiles is enough.
-    const int stride = s < options.lm.stage_profile_stride.size()
-                           ? std::max(1, options.lm.stage_profile_stride[s])
-                           : 1;
+    // Coarse and wide stages only bring the fit into the basin: a subset of the profiles is
+    // enough, as long as at least 4 profiles per parameter remain.
+    const int stride = std::max(1, plan[s].stride);
     const int usable_stride =
         static_cast<size_t>(stride) * 4 * kNumParams > obs.profiles.size() ? 1 : stride;
     stage.profile_stride = usable_stride;
-    std::unique_ptr<ceres::Problem> problem = cp.Build(blend, loss.get(), usable_stride);
+    std::unique_ptr<ceres::Problem> problem =
+        cp.Build(surface, loss, usable_stride, plan[s].extrinsics_only);
 
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
@@ -188,25 +211,27 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     CHECK(ceres::StringToLinearSolverType(options.lm.linear_solver, &so.linear_solver_type));
     so.num_threads = threads;
     so.max_num_iterations = options.lm.max_iterations_per_stage;
-    so.function_tolerance =
-        last ? options.lm.function_tolerance : options.lm.early_stage_function_tolerance;
+    so.function_tolerance = last ? options.lm.function_tolerance
+                            : plan[s].extrinsics_only ? options.lm.coarse_stage_function_tolerance
+                                                      : options.lm.early_stage_function_tolerance;
     so.parameter_tolerance = options.lm.parameter_tolerance;
     so.gradient_tolerance = options.lm.gradient_tolerance;
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
     so.update_state_every_iteration = true;
-    ProgressCallback callback(&cp, options, static_cast<int>(s), blend, t0, &result, on_iteration);
+    ProgressCallback callback(&cp, options, static_cast<int>(s), surface, t0, &result,
+                              on_iteration);
     so.callbacks.push_back(&callback);
 
     ceres::Solver::Summary summary;
     ceres::Solve(so, problem.get(), &summary);
     stage.iterations = static_cast<int>(summary.iterations.size()) - 1;
     stage.termination = ceres::TerminationTypeToString(summary.termination_type);
+    stage.message = summary.message;
     result.iterations += std::max(0, stage.iterations);
     if (!summary.IsSolutionUsable()) {
       usable = false;
-      result.warnings.push_back("stage " + std::to_string(s) + " (blend " +
-                                std::to_string(blend) + " mm) failed: " + summary.message);
+      result.warnings.push_back("stage " + std::to_string(s) + " failed: " + summary.message);
     }
     if (last) final_converged = summary.termination_type == ceres::CONVERGENCE;
     if (last && summary.termination_type == ceres::NO_CONVERGENCE) {

@@ -1,6 +1,6 @@
 // One-step calibration (the paper's section 4.3, with Ceres in place of Powell):
 // minimize sum_i rho(e_i^2) over the free parameters, e_i = Ref_b(X_R, Y_R) - Z_R of every
-// detected point (solver/profile_cost.h), rho = Huber, by Levenberg-Marquardt with dense
+// detected point (solver/profile_cost.h), rho = Huber per point (solver/point_loss.h), by Levenberg-Marquardt with dense
 // normal Cholesky, in stages of decreasing blend width b (calibration_options.h). Fixed
 // parameters are held by ceres::SubsetManifold (a whole block: constant). The result's DEV
 // is the paper's: exact plate, gated (solver/deviation.h).
@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include <ceres/loss_function.h>
 #include <ceres/problem.h>
 
 #include "model/parameters.h"
 #include "model/scan_set.h"
 #include "solver/calibration_options.h"
 #include "solver/observations.h"
+#include "solver/point_loss.h"
 
 namespace lpcal {
 
@@ -28,10 +28,10 @@ class CalibrationProblem {
  public:
   CalibrationProblem(const Observations& obs, const CalibrationOptions& options);
 
-  // A problem at blend width `blend` with `loss` (not owned; may be null) on every block,
-  // over every `profile_stride`-th profile.
-  std::unique_ptr<ceres::Problem> Build(double blend, ceres::LossFunction* loss,
-                                        int profile_stride = 1);
+  // A problem on the plate `surface` with `loss` on every point,
+  // over every `profile_stride`-th profile; with `extrinsics_only` the intrinsics are held.
+  std::unique_ptr<ceres::Problem> Build(const PlateSurface& surface, const PointLoss& loss,
+                                        int profile_stride = 1, bool extrinsics_only = false);
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }
@@ -49,18 +49,23 @@ class CalibrationProblem {
 struct IterationRecord {
   int stage = 0;
   int iteration = 0;  // within the stage
-  double blend_mm = 0.0;
-  double cost = 0.0;     // Ceres' robust cost
+  double blend_mm = 0.0;  // smooth stage: blend width
+  double blur_mm = 0.0;   // coarse stage: blur half-width
+  double cost = 0.0;      // Ceres' robust cost
   double dev_mm = 0.0;   // exact, gated, over the points used (NaN if not computed)
   double seconds = 0.0;  // since the start of the calibration
 };
 
 struct StageRecord {
   double blend_mm = 0.0;
-  double huber_scale_mm = 0.0;  // 0: no loss
+  double blur_mm = 0.0;
+  bool extrinsics_only = false;
+  double huber_scale_mm = 0.0;  // 0: no Huber loss
+  double gate_mm = 0.0;         // > 0: squares gated at this |e| (the final stage)
   int profile_stride = 1;       // every n-th profile was used in this stage
   int iterations = 0;
   std::string termination;
+  std::string message;  // Ceres' reason for ending the stage
   double dev_mm = 0.0;
   double seconds = 0.0;
   // Ceres' own breakdown of the stage.

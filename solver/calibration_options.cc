@@ -57,13 +57,21 @@ std::string CalibrationOptions::Check() const {
       lm.stage_profile_stride.size() >= lm.blend_schedule_mm.size()) {
     err << "solver.stage_profile_stride: the final stage must use every profile (stride 1); ";
   }
+  for (double b : lm.blur_schedule_mm) {
+    if (!(b > 0.0 && b <= 0.5 * plate.pitch)) {
+      err << "solver.blur_schedule_mm: every half-width must lie in (0, pitch/2]; ";
+      break;
+    }
+  }
+  if (lm.blur_profile_stride < 1) err << "solver.blur_profile_stride must be >= 1; ";
   if (lm.loss != "huber" && lm.loss != "none") err << "solver.loss must be \"huber\" or \"none\"; ";
   if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) || !(lm.huber_scale_mm >= 0.0)) {
     err << "solver: Huber scale settings must be positive; ";
   }
   if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";
   if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||
-      !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0)) {
+      !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0) ||
+      !(lm.coarse_stage_function_tolerance > 0.0)) {
     err << "solver tolerances must be > 0; ";
   }
   ceres::LinearSolverType solver_type;

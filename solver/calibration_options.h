@@ -46,11 +46,23 @@ struct LmOptions {
   // the final stages always use every point. A stride is reduced to 1 when it would leave
   // fewer than 4 profiles per parameter.
   std::vector<int> stage_profile_stride = {16, 4, 1, 1};
+  // Coarse stages before the blend stages: the box-blurred plate (model/plate.h) with these
+  // half-widths, on every blur_profile_stride-th profile, intrinsics held (the coarse surface
+  // has the wrong depth profile, the intrinsics must not adapt to it). The first, at half the
+  // pitch, sees only the central grooves and so cannot lock onto a neighbouring groove; it
+  // brings hand-eye starts 13 mm off (Table A1 + 7.5 mm) into the basin of the smooth stages.
+  // (A second coarse stage at 4-6 mm, intrinsics still at Table A1, was measured to hurt: it
+  // pulled corner starts into a 24 deg-off minimum.) Empty: none.
+  std::vector<double> blur_schedule_mm = {12.5};
+  int blur_profile_stride = 16;
   // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
   // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at
   // least huber_min_scale_mm. With Gaussian detection noise 3 sigma leaves >99 % of points in
   // the quadratic zone (efficiency close to least squares) while gross outliers count linearly.
   std::string loss = "huber";  // "huber" or "none"
+  // The final stage minimizes the squares of the residuals that the gate (eq. 17) accepts at
+  // its start, i.e. the reported DEV itself, instead of the Huber cost.
+  bool final_stage_gated = true;
   double huber_scale_mm = 0.0;
   double huber_auto_factor = 3.0;
   double huber_min_scale_mm = 0.02;
@@ -61,6 +73,7 @@ struct LmOptions {
   double parameter_tolerance = 1e-10;
   double gradient_tolerance = 1e-14;
   double early_stage_function_tolerance = 1e-6;
+  double coarse_stage_function_tolerance = 1e-4;  // the blurred stages only find the basin
   // Ceres' linear solver (ceres::LinearSolverType names). DENSE_NORMAL_CHOLESKY measured
   // fastest here (docs/validation.md); CGNR needs no dense Jacobian (less memory).
   std::string linear_solver = "DENSE_NORMAL_CHOLESKY";

@@ -8,7 +8,8 @@
 namespace lpcal {
 
 std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& params,
-                                   const PlateGeometry& plate, double blend, int threads) {
+                                   const PlateGeometry& plate, const PlateSurface& surface,
+                                   int threads) {
   std::vector<double> e(obs.NumPoints());
   const double* intr = params.data() + kIntrinsicOffset;
   const double* he = params.data() + kHandEyeOffset;
@@ -21,7 +22,7 @@ std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& p
         double p[3];
         SensorPointFromPixel<double>(intr, obs.u[i], obs.v[i], p);
         Apply(plate_from_sensor, p, p);
-        e[i] = PlateDeviation(plate, p, blend);
+        e[i] = PlateDeviation(plate, p, surface);
       }
     }
   });
@@ -54,7 +55,7 @@ DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gat
 
 DevSummary ExactDev(const Observations& obs, const ParamVector& params,
                     const CalibrationOptions& options) {
-  return GatedDev(PlateResiduals(obs, params, options.plate, 0.0, options.lm.threads),
+  return GatedDev(PlateResiduals(obs, params, options.plate, PlateSurface(), options.lm.threads),
                   options.gate);
 }
 

@@ -1,5 +1,5 @@
 // The paper's merit function DEV (eq. 12) with its outlier gate (eq. 17):
-//   e_i = Ref(X_R,i, Y_R,i) - Z_R,i  (exact plate unless a blend width is given)
+//   e_i = Ref(X_R,i, Y_R,i) - Z_R,i  (exact plate unless another surface is given)
 //   DEV = sqrt(mean over accepted i of e_i^2),   accepted: |e_i| < min(max_dz, max_dzf * DEV)
 // The gate and DEV are iterated to a fixed point starting from the absolute gate max_dz.
 #ifndef LPCAL_SOLVER_DEVIATION_H_
@@ -15,7 +15,8 @@ namespace lpcal {
 
 // e_i for every observation, in observation order (deterministic for any thread count).
 std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& params,
-                                   const PlateGeometry& plate, double blend, int threads);
+                                   const PlateGeometry& plate, const PlateSurface& surface,
+                                   int threads);
 
 struct DevSummary {
   double dev_mm = 0.0;

@@ -18,8 +18,8 @@ namespace lpcal {
 
 struct PointResidual {
   PointResidual(const PlateGeometry& plate, const Rigid3<double>& base_from_flange, double u,
-                double v, double blend)
-      : plate(plate), base_from_flange(base_from_flange), u(u), v(v), blend(blend) {}
+                double v, const PlateSurface& surface)
+      : plate(plate), base_from_flange(base_from_flange), u(u), v(v), surface(surface) {}
 
   template <typename T>
   bool operator()(const T* intrinsics, const T* flange_from_sensor, const T* base_from_plate,
@@ -27,20 +27,21 @@ struct PointResidual {
     T point_in_plate[3];
     PlatePointFromPixel(intrinsics, flange_from_sensor, base_from_plate, base_from_flange, T(u),
                         T(v), point_in_plate);
-    residual[0] = PlateDeviation(plate, point_in_plate, blend);
+    residual[0] = PlateDeviation(plate, point_in_plate, surface);
     return true;
   }
 
   static ceres::CostFunction* Create(const PlateGeometry& plate,
                                      const Rigid3<double>& base_from_flange, double u, double v,
-                                     double blend) {
+                                     const PlateSurface& surface) {
     return new ceres::AutoDiffCostFunction<PointResidual, 1, kNumIntrinsics, kPoseSize, kPoseSize>(
-        new PointResidual(plate, base_from_flange, u, v, blend));
+        new PointResidual(plate, base_from_flange, u, v, surface));
   }
 
   const PlateGeometry plate;
   const Rigid3<double> base_from_flange;
-  const double u, v, blend;
+  const double u, v;
+  const PlateSurface surface;
 };
 
 }  // namespace lpcal

@@ -8,9 +8,10 @@
 namespace lpcal {
 
 ProfileCost::ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange,
-                         const uint16_t* u, const double* v, int num_points, double blend)
+                         const uint16_t* u, const double* v, int num_points, const PlateSurface& surface,
+                         const PointLoss& loss)
     : plate_(plate), base_from_flange_(base_from_flange), u_(u), v_(v), n_(num_points),
-      blend_(blend) {
+      surface_(surface), loss_(loss) {
   set_num_residuals(num_points);
   mutable_parameter_block_sizes()->assign({kNumIntrinsics, kPoseSize, kPoseSize});
 }
@@ -29,7 +30,8 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
       double p[3];
       SensorPointFromPixel<double>(intrinsics, u_[i], v_[i], p);
       Apply(plate_from_sensor, p, p);
-      residuals[i] = PlateDeviation(plate_, p, blend_);
+      double dr_de;
+      loss_.Apply(PlateDeviation(plate_, p, surface_), &residuals[i], &dr_de);
     }
     return true;
   }
@@ -57,9 +59,11 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
     const double psv[3] = {ps[0].a, ps[1].a, ps[2].a};
     double pr[3];
     Apply(Tv, psv, pr);
-    const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), blend_);
-    residuals[i] = ref.a - pr[2];
-    const double w[3] = {ref.v[0], ref.v[1], -1.0};
+    const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), surface_);
+    double dr_de;
+    loss_.Apply(ref.a - pr[2], &residuals[i], &dr_de);
+    // de/dP_R, scaled by the loss' dr/de.
+    const double w[3] = {dr_de * ref.v[0], dr_de * ref.v[1], -dr_de};
     if (jacobians[0]) {
       double wr[3];  // w^T R
       for (int j = 0; j < 3; ++j) wr[j] = w[0] * Tv.R[j] + w[1] * Tv.R[3 + j] + w[2] * Tv.R[6 + j];

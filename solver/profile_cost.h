@@ -1,6 +1,7 @@
 // All residuals of one profile as one Ceres residual block (one robot pose per profile).
 //
 //   e_i = Ref_b(X_R,i, Y_R,i) - Z_R,i,   i = 0 .. n-1     (PointResidual, per point)
+//   r_i = sign(e_i) sqrt(rho(e_i^2))                        (the point's loss, point_loss.h)
 //
 // Blocks: intrinsics [12], flange_from_sensor [6], base_from_plate [6]; n residuals (mm).
 // The Jacobian is autodiff, composed by the chain rule at the frame boundary so that the
@@ -19,6 +20,7 @@
 
 #include "model/plate.h"
 #include "model/pose.h"
+#include "solver/point_loss.h"
 
 namespace lpcal {
 
@@ -26,7 +28,8 @@ class ProfileCost : public ceres::CostFunction {
  public:
   // u, v point into storage that outlives the cost function.
   ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange,
-              const uint16_t* u, const double* v, int num_points, double blend);
+              const uint16_t* u, const double* v, int num_points, const PlateSurface& surface,
+              const PointLoss& loss = PointLoss::Squared());
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -37,7 +40,8 @@ class ProfileCost : public ceres::CostFunction {
   const uint16_t* const u_;
   const double* const v_;
   const int n_;
-  const double blend_;
+  const PlateSurface surface_;
+  const PointLoss loss_;
 };
 
 }  // namespace lpcal

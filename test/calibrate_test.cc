@@ -71,6 +71,34 @@ TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
               r.result.iterations);
 }
 
+// From Table A1 moved by the paper's randomization at its corner (+-5 deg, +-7.5 mm): Y_SZ
+// starts 13.3 mm off, past half the groove pitch, where a fit on the smooth plate alone locks
+// onto the neighbouring groove (DEV ~0.4 mm, seen at 60 profiles). The coarse stages bring it
+// into the right basin.
+TEST(CalibrateTest, FarStartConvergesThroughCoarseStages) {
+  SimulationOptions so = PresetOptions("detection-only");
+  so.profiles_per_scan = 40;
+  so.step_mm = 119.0 / 39;
+  so.seed = 11;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  for (int i = 0; i < kNumParams; ++i) {
+    if (!o.optimize[i]) o.values[i] = so.truth[i];
+  }
+  o.values[kXSZ] += 7.5;
+  o.values[kYSZ] -= 7.5;
+  o.values[kZSZ] -= 7.5;
+  o.values[kRXSZ] += 5.0;
+  o.values[kRYSZ] -= 5.0;
+  o.values[kRZSZ] += 5.0;
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  ASSERT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+  // Same bounds as DetectionOnlyRecoversTruth: the start must not matter.
+  EXPECT_LT(MaxAbs(r.values, so.truth, {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}), 0.03);
+  EXPECT_LT(MaxAbs(r.values, so.truth, {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.015);
+}
+
 // The paper's robot error: the fit absorbs per-scan errors, so its DEV is below the truth's.
 TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
   const SimRun r = CalibrateSim("paper", 30, 3);

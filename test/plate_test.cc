@@ -85,5 +85,35 @@ TEST(PlateTest, SmoothIsC1) {
   EXPECT_LT(worst_jump, 1e-4);
 }
 
+// The coarse surface is the box average of the exact groove profile (closed form against a
+// fine midpoint sum), C1, and at half the pitch flat wherever only the evenly spaced small
+// grooves are in reach: no neighbouring groove to lock onto.
+TEST(PlateTest, BlurredProfileIsTheBoxAverage) {
+  for (double s : {12.5, 4.0, 1.0}) {
+    for (double x = -40.0; x <= 90.0; x += 0.7) {
+      double sum = 0.0;
+      const int n = 20000;
+      for (int i = 0; i < n; ++i) {
+        const double t = x - s + (i + 0.5) * (2.0 * s / n);
+        sum += ExactPlateHeight(kPlate, t, 12.5);  // y = 12.5: between y-grooves
+      }
+      // Midpoint rule with 2e4 nodes on a profile with slope <= 1.83: error < 1e-6.
+      EXPECT_NEAR(BlurredGrooveProfile(kPlate, x, kPlate.MaxIndexX(), s), sum / n, 1e-6) << s << " " << x;
+    }
+  }
+  const double flat = BlurredGrooveProfile(kPlate, 60.0, kPlate.MaxIndexX(), 12.5);
+  for (double x = 40.0; x <= 110.0; x += 1.3) {
+    EXPECT_NEAR(BlurredGrooveProfile(kPlate, x, kPlate.MaxIndexX(), 12.5), flat, 1e-12) << x;
+  }
+  EXPECT_LT(BlurredGrooveProfile(kPlate, 0.0, kPlate.MaxIndexX(), 12.5), flat - 0.5);  // central trough
+  using J = ceres::Jet<double, 1>;
+  for (double x = -30.0; x <= 30.0; x += 0.01) {
+    const J a = BlurredGrooveProfile(kPlate, J(x, 0), kPlate.MaxIndexX(), 4.0);
+    const J b = BlurredGrooveProfile(kPlate, J(x + 1e-6, 0), kPlate.MaxIndexX(), 4.0);
+    EXPECT_NEAR(a.v[0], (b.a - a.a) / 1e-6, 1e-5) << x;  // derivative is the difference quotient
+    EXPECT_LT(std::abs(a.v[0] - b.v[0]), 1e-5) << x;    // and continuous
+  }
+}
+
 }  // namespace
 }  // namespace lpcal

@@ -102,5 +102,59 @@ TEST(ProfileCostTest, GradientChecker) {
   EXPECT_TRUE(point_checker.Probe(params, 1e-3, &results)) << results.error_log;
 }
 
+// The per-point loss: hand-computed values, rho = r^2, C1 at the Huber corner.
+TEST(PointLossTest, HandComputed) {
+  double r, d;
+  PointLoss::Huber(0.1).Apply(0.05, &r, &d);
+  EXPECT_DOUBLE_EQ(r, 0.05);
+  EXPECT_DOUBLE_EQ(d, 1.0);
+  PointLoss::Huber(0.1).Apply(-0.3, &r, &d);  // rho = 2*0.1*0.3 - 0.01 = 0.05
+  EXPECT_NEAR(r, -std::sqrt(0.05), 1e-15);
+  EXPECT_NEAR(d, 0.1 / std::sqrt(0.05), 1e-15);
+  EXPECT_NEAR(PointLoss::Huber(0.1).Rho(-0.3), 0.05, 1e-15);
+  double r1, d1;
+  PointLoss::Huber(0.1).Apply(0.1 + 1e-12, &r1, &d1);
+  EXPECT_NEAR(r1, 0.1, 1e-11);
+  EXPECT_NEAR(d1, 1.0, 1e-9);
+  PointLoss::Gated(0.2).Apply(-0.5, &r, &d);
+  EXPECT_DOUBLE_EQ(r, -0.2);
+  EXPECT_DOUBLE_EQ(d, 0.0);
+  PointLoss::Squared().Apply(7.0, &r, &d);
+  EXPECT_DOUBLE_EQ(r, 7.0);
+}
+
+// With a Huber loss the block's residuals are r(e_i) and the Jacobian is dr/de * de/dp,
+// point by point (not a loss on the block's norm): checked against the squared block and by
+// GradientChecker.
+TEST(ProfileCostTest, HuberPerPoint) {
+  Fixture f;
+  const int n = static_cast<int>(f.u.size());
+  const double c = 0.05;
+  ProfileCost plain(f.plate, f.pose, f.u.data(), f.v.data(), n, 0.3);
+  ProfileCost huber(f.plate, f.pose, f.u.data(), f.v.data(), n, 0.3, PointLoss::Huber(c));
+  const double* params[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                             f.params.data() + kPlateOffset};
+  std::vector<double> e(n), r(n), je(n * 6), jr(n * 6);
+  double* jac_e[3] = {nullptr, je.data(), nullptr};
+  double* jac_r[3] = {nullptr, jr.data(), nullptr};
+  ASSERT_TRUE(plain.Evaluate(params, e.data(), jac_e));
+  ASSERT_TRUE(huber.Evaluate(params, r.data(), jac_r));
+  int outside = 0;
+  for (int i = 0; i < n; ++i) {
+    double rr, d;
+    PointLoss::Huber(c).Apply(e[i], &rr, &d);
+    EXPECT_NEAR(r[i], rr, 1e-12);
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(jr[i * 6 + k], d * je[i * 6 + k], 1e-9);
+    outside += std::abs(e[i]) > c ? 1 : 0;
+  }
+  EXPECT_GT(outside, 5);
+  EXPECT_LT(outside, n);
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-6;  // see GradientChecker above
+  ceres::GradientChecker checker(&huber, static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
+}
+
 }  // namespace
 }  // namespace lpcal

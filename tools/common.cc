@@ -27,8 +27,16 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const Param
 }
 
 void PrintProgress(const IterationRecord& r, size_t stages) {
-  std::fprintf(stderr, "stage %d/%zu  blend %.3f mm  iter %3d  cost %.6e  DEV %.5f mm  %.1f s\n",
-               r.stage + 1, stages, r.blend_mm, r.iteration, r.cost, r.dev_mm, r.seconds);
+  char surface[32];
+  if (r.blur_mm > 0.0) {
+    std::snprintf(surface, sizeof(surface), "blur %.1f mm ", r.blur_mm);
+  } else {
+    std::snprintf(surface, sizeof(surface), "blend %.3f mm", r.blend_mm);
+  }
+  char dev[32] = "-";
+  if (std::isfinite(r.dev_mm)) std::snprintf(dev, sizeof(dev), "%.5f mm", r.dev_mm);
+  std::fprintf(stderr, "stage %d/%zu  %s  iter %3d  cost %.6e  DEV %s  %.1f s\n", r.stage + 1,
+               stages, surface, r.iteration, r.cost, dev, r.seconds);
 }
 
 void RefuseOverwrite(const std::string& out, const std::string& input) {
