@@ -172,6 +172,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   }
   bool usable = true;
   bool final_converged = false;
+  DevSummary dev = dev0;  // at the current values, updated after every stage
   for (size_t s = 0; s < plan.size() && usable; ++s) {
     const Clock::time_point ts = Clock::now();
     const PlateSurface& surface = plan[s].surface;
@@ -183,9 +184,8 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     // The final stage minimizes the squares the gate accepts (the reported DEV itself).
     PointLoss loss = PointLoss::Squared();
     if (last && options.lm.final_stage_gated) {
-      const DevSummary gate = ExactDev(obs, cp.values(), options);
-      stage.gate_mm = gate.gate_mm;
-      loss = PointLoss::Gated(gate.gate_mm);
+      stage.gate_mm = dev.gate_mm;
+      loss = PointLoss::Gated(dev.gate_mm);
     } else if (options.lm.loss == "huber") {
       double scale = options.lm.huber_scale_mm;
       if (scale <= 0.0) {
@@ -241,7 +241,8 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
           " iterations of the final stage; a parameter may be unobservable with this data "
           "(fix it in the configuration) or the initial values are too far off");
     }
-    stage.dev_mm = ExactDev(obs, cp.values(), options).dev_mm;
+    dev = ExactDev(obs, cp.values(), options);
+    stage.dev_mm = dev.dev_mm;
     stage.seconds = SecondsSince(ts);
     stage.seconds_residuals = summary.residual_evaluation_time_in_seconds;
     stage.seconds_jacobians = summary.jacobian_evaluation_time_in_seconds;
@@ -252,7 +253,6 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   result.seconds_solve = SecondsSince(t0) - result.seconds_setup;
 
   result.values = cp.values();
-  const DevSummary dev = ExactDev(obs, result.values, options);
   result.dev_mm = dev.dev_mm;
   result.gate_mm = dev.gate_mm;
   result.points_accepted = dev.accepted;
