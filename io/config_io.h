@@ -3,9 +3,8 @@
 #ifndef LPCAL_IO_CONFIG_IO_H_
 #define LPCAL_IO_CONFIG_IO_H_
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "solver/calibration_options.h"
 

@@ -13,12 +13,30 @@ std::array<uint8_t, 3> ScanColour(int scan) {
   const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = 1; g = x; break;
-    case 1: r = x; g = 1; break;
-    case 2: g = 1; b = x; break;
-    case 3: g = x; b = 1; break;
-    case 4: r = x; b = 1; break;
-    default: r = 1; b = x; break;
+    case 0:
+      r = 1;
+      g = x;
+      break;
+    case 1:
+      r = x;
+      g = 1;
+      break;
+    case 2:
+      g = 1;
+      b = x;
+      break;
+    case 3:
+      g = x;
+      b = 1;
+      break;
+    case 4:
+      r = x;
+      b = 1;
+      break;
+    default:
+      r = 1;
+      b = x;
+      break;
   }
   return {static_cast<uint8_t>(40 + 215 * r), static_cast<uint8_t>(40 + 215 * g),
           static_cast<uint8_t>(40 + 215 * b)};

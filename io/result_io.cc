@@ -30,7 +30,9 @@ ojson ParametersResultJson(const ParamVector& values, const ParamFlags& optimize
   j["dev_mm"] = NumberOrNull(dev_mm);
   ojson params = ojson::object();
   for (int i = 0; i < kNumParams; ++i) {
-    params[ParamName(i)] = {{"value", values[i]}, {"std", nullptr}, {"optimized", optimized[i]},
+    params[ParamName(i)] = {{"value", values[i]},
+                            {"std", nullptr},
+                            {"optimized", optimized[i]},
                             {"unit", ParamTable()[i].unit}};
   }
   j["parameters"] = params;
@@ -53,8 +55,8 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                             {"unit", ParamTable()[i].unit}};
   }
   j["parameters"] = params;
-  j["points"] = {{"in_data", r.points_in_data},   {"used", r.points_used},
-                 {"accepted", r.points_accepted}, {"rejected", r.points_rejected},
+  j["points"] = {{"in_data", r.points_in_data},        {"used", r.points_used},
+                 {"accepted", r.points_accepted},      {"rejected", r.points_rejected},
                  {"gate_mm", NumberOrNull(r.gate_mm)}, {"profiles_used", r.profiles_used}};
   ojson stages = ojson::array();
   for (const StageRecord& s : r.stages) {

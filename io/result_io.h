@@ -5,9 +5,8 @@
 #ifndef LPCAL_IO_RESULT_IO_H_
 #define LPCAL_IO_RESULT_IO_H_
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "solver/calibrate.h"
 

@@ -2,16 +2,15 @@
 
 #include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -25,21 +24,21 @@ using json = nlohmann::json;
 // Where in the document the parser is. Only the shapes of lpcal-scans/1 are tracked;
 // anything under an unknown key is skipped (files may carry extra fields).
 enum class Ctx {
-  kRoot,         // top-level object
-  kImage,        // "image": {...}
-  kScans,        // "scans": [...]
-  kScan,         // scans[i]: {...}
-  kPoses,        // scans[i].poses: [...]
-  kPoseRow,      // scans[i].poses[r]: [...]
-  kProfiles,     // scans[i].profiles: [...]
-  kProfileRow,   // scans[i].profiles[r]: [...]
-  kSkip,         // inside something we ignore
+  kRoot,        // top-level object
+  kImage,       // "image": {...}
+  kScans,       // "scans": [...]
+  kScan,        // scans[i]: {...}
+  kPoses,       // scans[i].poses: [...]
+  kPoseRow,     // scans[i].poses[r]: [...]
+  kProfiles,    // scans[i].profiles: [...]
+  kProfileRow,  // scans[i].profiles[r]: [...]
+  kSkip,        // inside something we ignore
 };
 
 struct Frame {
   Ctx ctx;
-  std::string key;  // the key being read in an object frame
-  size_t index = 0; // the element count in an array frame
+  std::string key;             // the key being read in an object frame
+  size_t index = 0;            // the element count in an array frame
   std::set<std::string> seen;  // keys seen in an object frame
 };
 
@@ -47,9 +46,9 @@ struct ScanBuild {
   std::string id;
   bool has_id = false, has_poses = false, has_profiles = false;
   std::vector<Pose6> poses;
-  std::vector<double> values;          // all profile values, row after row
-  std::vector<uint32_t> row_lengths;   // per profile row
-  std::vector<size_t> pose_lengths;    // per pose row
+  std::vector<double> values;         // all profile values, row after row
+  std::vector<uint32_t> row_lengths;  // per profile row
+  std::vector<size_t> pose_lengths;   // per pose row
 };
 
 class ScansSax : public nlohmann::json_sax<json> {
@@ -222,8 +221,9 @@ class ScansSax : public nlohmann::json_sax<json> {
         break;
       }
       case Ctx::kProfiles:
-        return Fail(Here(), "each profile must be an array of v values (null where nothing "
-                            "was detected)");
+        return Fail(Here(),
+                    "each profile must be an array of v values (null where nothing "
+                    "was detected)");
       case Ctx::kProfileRow: {
         ScanBuild& s = scans.back();
         if (kind == Kind::kNull) {
@@ -256,8 +256,9 @@ class ScansSax : public nlohmann::json_sax<json> {
   }
 
   bool IsIgnoredKey(const Frame& f) const {
-    if (f.ctx == Ctx::kRoot) return f.key != "format" && f.key != "image" && f.key != "scans" &&
-                                    f.key != "pose_convention";
+    if (f.ctx == Ctx::kRoot)
+      return f.key != "format" && f.key != "image" && f.key != "scans" &&
+             f.key != "pose_convention";
     if (f.ctx == Ctx::kImage) return f.key != "width" && f.key != "height";
     if (f.ctx == Ctx::kScan) return f.key != "id" && f.key != "poses" && f.key != "profiles";
     return false;
@@ -267,14 +268,22 @@ class ScansSax : public nlohmann::json_sax<json> {
     switch (f.ctx) {
       case Ctx::kRoot:
         return f.key == "image" ? "an object" : f.key == "scans" ? "an array" : "a string";
-      case Ctx::kImage: return "a whole number";
-      case Ctx::kScans: return "a scan object";
-      case Ctx::kScan: return f.key == "id" ? "a string" : "an array";
-      case Ctx::kPoses: return "a pose array";
-      case Ctx::kPoseRow: return "a number";
-      case Ctx::kProfiles: return "a profile array";
-      case Ctx::kProfileRow: return "a number or null";
-      default: return "a value";
+      case Ctx::kImage:
+        return "a whole number";
+      case Ctx::kScans:
+        return "a scan object";
+      case Ctx::kScan:
+        return f.key == "id" ? "a string" : "an array";
+      case Ctx::kPoses:
+        return "a pose array";
+      case Ctx::kPoseRow:
+        return "a number";
+      case Ctx::kProfiles:
+        return "a profile array";
+      case Ctx::kProfileRow:
+        return "a number or null";
+      default:
+        return "a value";
     }
   }
 
@@ -290,7 +299,8 @@ class ScansSax : public nlohmann::json_sax<json> {
           break;
         case Ctx::kScans: {
           s += "[" + std::to_string(f.index) + "]";
-          if (i + 1 < stack_.size() && scans.back().has_id) s += " (id \"" + scans.back().id + "\")";
+          if (i + 1 < stack_.size() && scans.back().has_id)
+            s += " (id \"" + scans.back().id + "\")";
           break;
         }
         case Ctx::kScan:
@@ -339,7 +349,8 @@ ScanSet Finish(ScansSax& sax, const std::string& name) {
                      "unknown convention \"" + sax.pose_convention +
                          "\" (known: xyz_fixed_deg: R = Rz(rz) Ry(ry) Rx(rx), degrees)");
   }
-  if (!sax.has_image) throw InputError(name, "image", "missing (expected {\"width\": ..., \"height\": ...})");
+  if (!sax.has_image)
+    throw InputError(name, "image", "missing (expected {\"width\": ..., \"height\": ...})");
   if (!sax.has_width) throw InputError(name, "image.width", "missing");
   if (!sax.has_scans) throw InputError(name, "scans", "missing");
   if (sax.scans.empty()) throw InputError(name, "scans", "is empty: there is nothing to calibrate");
@@ -368,15 +379,17 @@ ScanSet Finish(ScansSax& sax, const std::string& name) {
       const Pose6& p = b.poses[r];
       for (int j = 0; j < 3; ++j) {
         if (std::abs(p[j]) > 1e4) {
-          throw InputError(name, place + ": poses[" + std::to_string(r) + "][" + std::to_string(j) + "]",
+          throw InputError(name,
+                           place + ": poses[" + std::to_string(r) + "][" + std::to_string(j) + "]",
                            "position " + std::to_string(p[j]) +
                                " mm is beyond 10 m: positions must be in millimetres");
         }
       }
       for (int j = 3; j < 6; ++j) {
         if (std::abs(p[j]) > 360.0) {
-          throw InputError(name, place + ": poses[" + std::to_string(r) + "][" + std::to_string(j) + "]",
-                           "angle " + std::to_string(p[j]) + " is beyond +-360: angles must be in degrees");
+          throw InputError(
+              name, place + ": poses[" + std::to_string(r) + "][" + std::to_string(j) + "]",
+              "angle " + std::to_string(p[j]) + " is beyond +-360: angles must be in degrees");
         }
       }
     }
@@ -396,8 +409,9 @@ ScanSet Finish(ScansSax& sax, const std::string& name) {
         if (v < -0.5 || v > top) {
           std::ostringstream w;
           w << "v = " << v << " lies outside the image rows [-0.5, " << top << "]";
-          throw InputError(name, place + ": profiles[" + std::to_string(r) + "][" + std::to_string(u) + "]",
-                           w.str());
+          throw InputError(
+              name, place + ": profiles[" + std::to_string(r) + "][" + std::to_string(u) + "]",
+              w.str());
         }
       }
       offset += b.row_lengths[r];
@@ -418,9 +432,9 @@ ScanSet Finish(ScansSax& sax, const std::string& name) {
 
 void AppendDouble(std::string* s, double v, int precision) {
   char buf[64];
-  const auto r = precision < 0 ? std::to_chars(buf, buf + sizeof(buf), v)
-                               : std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed,
-                                               precision);
+  const auto r =
+      precision < 0 ? std::to_chars(buf, buf + sizeof(buf), v)
+                    : std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, precision);
   s->append(buf, r.ptr);
 }
 
@@ -428,7 +442,8 @@ void AppendDouble(std::string* s, double v, int precision) {
 
 ScanSet ReadScans(const std::string& path) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");
+  if (!f)
+    throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");
   ScansSax sax(path);
   json::sax_parse(f.get(), &sax);
   return Finish(sax, path);

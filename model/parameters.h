@@ -20,9 +20,30 @@
 namespace lpcal {
 
 enum ParamIndex : int {
-  kF = 0, kCU, kCV, kAlpha, kTheta, kL, kK1, kK2, kP1, kP2, kDU, kDV,
-  kXSZ, kYSZ, kZSZ, kRXSZ, kRYSZ, kRZSZ,
-  kXBR, kYBR, kZBR, kRXBR, kRYBR, kRZBR,
+  kF = 0,
+  kCU,
+  kCV,
+  kAlpha,
+  kTheta,
+  kL,
+  kK1,
+  kK2,
+  kP1,
+  kP2,
+  kDU,
+  kDV,
+  kXSZ,
+  kYSZ,
+  kZSZ,
+  kRXSZ,
+  kRYSZ,
+  kRZSZ,
+  kXBR,
+  kYBR,
+  kZBR,
+  kRXBR,
+  kRYBR,
+  kRZBR,
   kNumParams
 };
 

@@ -7,7 +7,8 @@ namespace lpcal {
 std::string PlateGeometry::Check() const {
   std::ostringstream err;
   auto positive = [&](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) err << name << " must be a positive number (is " << v << "); ";
+    if (!(v > 0.0) || !std::isfinite(v))
+      err << name << " must be a positive number (is " << v << "); ";
   };
   positive(length_x, "plate.length_x_mm");
   positive(width_y, "plate.width_y_mm");

@@ -1,5 +1,7 @@
 #include "model/simulator.h"
 
+#include <ceres/jet.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-
-#include <ceres/jet.h>
 
 #include "model/profilometer.h"
 
@@ -141,8 +141,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-double FirstMaterialHit(const PlateGeometry& plate, const double* o, const double* d,
-                        double t_min, double t_max, bool* on_top) {
+double FirstMaterialHit(const PlateGeometry& plate, const double* o, const double* d, double t_min,
+                        double t_max, bool* on_top) {
   Interval air[64];
   int n = 0;
   auto add = [&](double s, double e, int kind) {
@@ -235,7 +235,8 @@ struct Sample {
 class ProfileTracer {
  public:
   ProfileTracer(const SimulationOptions& o, const Rigid3<double>& plate_from_camera)
-      : o_(o), plate_from_camera_(plate_from_camera),
+      : o_(o),
+        plate_from_camera_(plate_from_camera),
         camera_from_plate_(Inverse(plate_from_camera)) {
     tan_alpha_ = std::tan(o.truth[kAlpha] * kDegToRad);
     const double origin_c[3] = {o.truth[kL], 0.0, 0.0};
@@ -393,7 +394,7 @@ ProfileResult TraceProfile(const SimulationOptions& o, const Rigid3<double>& pla
     } else {
       // Classify by the ray through the column's ideal position.
       const Sample s = tracer.Evaluate((c - p[kCU]) * scale);
-      out.state[c] = !s.lit ? ColumnState::kOffPlate
+      out.state[c] = !s.lit                                 ? ColumnState::kOffPlate
                      : (s.v < -0.5 || s.v > o.height - 0.5) ? ColumnState::kOffImage
                                                             : ColumnState::kHidden;
     }
@@ -451,9 +452,9 @@ SimulationOutput Simulate(const SimulationOptions& o) {
     for (size_t k = next++; k < results.size(); k = next++) {
       const size_t s = k / n_prof, i = k % n_prof;
       const Rigid3<double> base_from_flange = RigidFromPose(out.true_poses[s][i].data());
-      const Rigid3<double> plate_from_camera = Compose(
-          Compose(Compose(plate_from_base, base_from_flange), flange_from_sensor),
-          sensor_from_camera);
+      const Rigid3<double> plate_from_camera =
+          Compose(Compose(Compose(plate_from_base, base_from_flange), flange_from_sensor),
+                  sensor_from_camera);
       results[k] = TraceProfile(o, plate_from_camera);
     }
   };
@@ -494,11 +495,20 @@ SimulationOutput Simulate(const SimulationOptions& o) {
       for (int c = 0; c < W; ++c) {
         ++st.columns;
         switch (r.state[c]) {
-          case ColumnState::kHidden: ++st.hidden; continue;
-          case ColumnState::kOffPlate: ++st.off_plate; continue;
-          case ColumnState::kOffImage: ++st.off_image; continue;
-          case ColumnState::kAmbiguous: ++st.ambiguous; continue;
-          case ColumnState::kDetected: break;
+          case ColumnState::kHidden:
+            ++st.hidden;
+            continue;
+          case ColumnState::kOffPlate:
+            ++st.off_plate;
+            continue;
+          case ColumnState::kOffImage:
+            ++st.off_image;
+            continue;
+          case ColumnState::kAmbiguous:
+            ++st.ambiguous;
+            continue;
+          case ColumnState::kDetected:
+            break;
         }
         double v = r.v[c] + o.sigma_v_px * normal(rng);
         if (o.dropout_fraction > 0.0 && uniform(rng) < o.dropout_fraction) {

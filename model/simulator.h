@@ -47,17 +47,17 @@ struct ScanPlanEntry {
 };
 
 struct SimulationOptions {
-  ParamVector truth{};           // true parameter values
+  ParamVector truth{};  // true parameter values
   PlateGeometry plate;
   int width = 659;
   int height = 494;
   int profiles_per_scan = 426;
-  double step_mm = 0.28;         // between profiles along X_R
+  double step_mm = 0.28;  // between profiles along X_R
   std::vector<ScanPlanEntry> plan;
   double sigma_v_px = 0.1;
-  double robot_translation_mm = 0.1;   // per-scan, per axis (std)
-  double robot_rotation_deg = 0.01;    // per-scan, per axis (std)
-  double robot_jitter_mm = 0.02;       // per-profile, per axis (std)
+  double robot_translation_mm = 0.1;  // per-scan, per axis (std)
+  double robot_rotation_deg = 0.01;   // per-scan, per axis (std)
+  double robot_jitter_mm = 0.02;      // per-profile, per axis (std)
   double outlier_fraction = 0.0;
   double outlier_amplitude_px = 20.0;
   double dropout_fraction = 0.0;
@@ -76,7 +76,7 @@ std::vector<ScanPlanEntry> PaperScanPlan();
 SimulationOptions PresetOptions(const std::string& preset);
 
 struct SimulationStats {
-  size_t columns = 0;    // profiles x width
+  size_t columns = 0;  // profiles x width
   size_t detected = 0;
   size_t hidden = 0;     // lit but hidden from the camera
   size_t off_plate = 0;  // ray missed the top surface
@@ -87,7 +87,7 @@ struct SimulationStats {
 };
 
 struct SimulationOutput {
-  ScanSet scans;                          // recorded (noisy) data
+  ScanSet scans;                               // recorded (noisy) data
   std::vector<std::vector<Pose6>> true_poses;  // true base_from_flange per scan, profile
   SimulationStats stats;
 };
@@ -100,8 +100,8 @@ bool InvertDistortion(const double* intrinsics, double x_ud, double y_ud, double
 
 // First parameter t in [t_min, t_max] where o + t d enters the plate's material, or a
 // negative number if none. *on_top is false when it enters through a side face.
-double FirstMaterialHit(const PlateGeometry& plate, const double* o, const double* d,
-                        double t_min, double t_max, bool* on_top);
+double FirstMaterialHit(const PlateGeometry& plate, const double* o, const double* d, double t_min,
+                        double t_max, bool* on_top);
 
 }  // namespace lpcal
 

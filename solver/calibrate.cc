@@ -1,15 +1,15 @@
 #include "solver/calibrate.h"
 
+#include <ceres/iteration_callback.h>
+#include <ceres/manifold.h>
+#include <ceres/solver.h>
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 #include <thread>
-
-#include <ceres/iteration_callback.h>
-#include <ceres/manifold.h>
-#include <ceres/solver.h>
-#include <glog/logging.h>
 
 #include "solver/deviation.h"
 #include "solver/profile_cost.h"
@@ -38,8 +38,13 @@ class ProgressCallback : public ceres::IterationCallback {
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
                    const PlateSurface& surface, Clock::time_point t0, CalibrationResult* result,
                    const IterationCallbackFn& fn)
-      : problem_(problem), options_(options), stage_(stage), surface_(surface), t0_(t0),
-        result_(result), fn_(fn) {}
+      : problem_(problem),
+        options_(options),
+        stage_(stage),
+        surface_(surface),
+        t0_(t0),
+        result_(result),
+        fn_(fn) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     IterationRecord r;
@@ -74,8 +79,8 @@ CalibrationProblem::CalibrationProblem(const Observations& obs, const Calibratio
     : obs_(obs), options_(options), values_(options.values) {}
 
 std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
-                                                         const PointLoss& loss,
-                                                         int profile_stride, bool extrinsics_only) {
+                                                          const PointLoss& loss, int profile_stride,
+                                                          bool extrinsics_only) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
@@ -92,9 +97,9 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
     double* data;
     int offset, size;
   };
-  for (const Block& b : {Block{intrinsics(), kIntrinsicOffset, kNumIntrinsics},
-                         Block{hand_eye(), kHandEyeOffset, kPoseSize},
-                         Block{plate(), kPlateOffset, kPoseSize}}) {
+  for (const Block& b :
+       {Block{intrinsics(), kIntrinsicOffset, kNumIntrinsics},
+        Block{hand_eye(), kHandEyeOffset, kPoseSize}, Block{plate(), kPlateOffset, kPoseSize}}) {
     std::vector<int> fixed;
     for (int i = 0; i < b.size; ++i) {
       const bool hold = extrinsics_only && b.offset == kIntrinsicOffset;
@@ -211,7 +216,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     CHECK(ceres::StringToLinearSolverType(options.lm.linear_solver, &so.linear_solver_type));
     so.num_threads = threads;
     so.max_num_iterations = options.lm.max_iterations_per_stage;
-    so.function_tolerance = last ? options.lm.function_tolerance
+    so.function_tolerance = last                      ? options.lm.function_tolerance
                             : plan[s].extrinsics_only ? options.lm.coarse_stage_function_tolerance
                                                       : options.lm.early_stage_function_tolerance;
     so.parameter_tolerance = options.lm.parameter_tolerance;

@@ -1,18 +1,18 @@
 // One-step calibration (the paper's section 4.3, with Ceres in place of Powell):
 // minimize sum_i rho(e_i^2) over the free parameters, e_i = Ref_b(X_R, Y_R) - Z_R of every
-// detected point (solver/profile_cost.h), rho = Huber per point (solver/point_loss.h), by Levenberg-Marquardt with dense
-// normal Cholesky, in stages of decreasing blend width b (calibration_options.h). Fixed
-// parameters are held by ceres::SubsetManifold (a whole block: constant). The result's DEV
-// is the paper's: exact plate, gated (solver/deviation.h).
+// detected point (solver/profile_cost.h), rho = Huber per point (solver/point_loss.h), by
+// Levenberg-Marquardt with dense normal Cholesky, in stages of decreasing blend width b
+// (calibration_options.h). Fixed parameters are held by ceres::SubsetManifold (a whole block:
+// constant). The result's DEV is the paper's: exact plate, gated (solver/deviation.h).
 #ifndef LPCAL_SOLVER_CALIBRATE_H_
 #define LPCAL_SOLVER_CALIBRATE_H_
+
+#include <ceres/problem.h>
 
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <ceres/problem.h>
 
 #include "model/parameters.h"
 #include "model/scan_set.h"
@@ -48,12 +48,12 @@ class CalibrationProblem {
 
 struct IterationRecord {
   int stage = 0;
-  int iteration = 0;  // within the stage
+  int iteration = 0;      // within the stage
   double blend_mm = 0.0;  // smooth stage: blend width
   double blur_mm = 0.0;   // coarse stage: blur half-width
   double cost = 0.0;      // Ceres' robust cost
-  double dev_mm = 0.0;   // exact, gated, over the points used (NaN if not computed)
-  double seconds = 0.0;  // since the start of the calibration
+  double dev_mm = 0.0;    // exact, gated, over the points used (NaN if not computed)
+  double seconds = 0.0;   // since the start of the calibration
 };
 
 struct StageRecord {
@@ -86,11 +86,11 @@ struct CalibrationResult {
   double dev_initial_mm = 0.0;  // the same at the initial values
   double gate_mm = 0.0;
   size_t points_in_data = 0;
-  size_t points_used = 0;       // after clipping and reduction
-  size_t points_accepted = 0;   // by the final gate
+  size_t points_used = 0;      // after clipping and reduction
+  size_t points_accepted = 0;  // by the final gate
   size_t points_rejected = 0;
   size_t profiles_used = 0;
-  int iterations = 0;           // all stages
+  int iterations = 0;  // all stages
   std::vector<StageRecord> stages;
   std::vector<IterationRecord> history;
   double seconds_setup = 0.0;

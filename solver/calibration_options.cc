@@ -1,9 +1,9 @@
 #include "solver/calibration_options.h"
 
+#include <ceres/types.h>
+
 #include <cmath>
 #include <sstream>
-
-#include <ceres/types.h>
 
 namespace lpcal {
 
@@ -32,7 +32,8 @@ std::string CalibrationOptions::Check() const {
   if (!any_free) err << "no parameter is marked optimize: nothing to calibrate; ";
   const std::string plate_error = plate.Check();
   if (!plate_error.empty()) err << plate_error;
-  if (!(gate.max_dz_mm > 0.0) || !(gate.max_dzf > 0.0)) err << "gate: max_dz_mm and max_dzf must be > 0; ";
+  if (!(gate.max_dz_mm > 0.0) || !(gate.max_dzf > 0.0))
+    err << "gate: max_dz_mm and max_dzf must be > 0; ";
   if (clip.first_profiles < 0 || clip.last_profiles < 0 || clip.left_columns < 0 ||
       clip.right_columns < 0) {
     err << "clipping: counts must be >= 0; ";
@@ -52,8 +53,7 @@ std::string CalibrationOptions::Check() const {
       break;
     }
   }
-  if (!lm.stage_profile_stride.empty() &&
-      lm.stage_profile_stride.back() != 1 &&
+  if (!lm.stage_profile_stride.empty() && lm.stage_profile_stride.back() != 1 &&
       lm.stage_profile_stride.size() >= lm.blend_schedule_mm.size()) {
     err << "solver.stage_profile_stride: the final stage must use every profile (stride 1); ";
   }
@@ -65,7 +65,8 @@ std::string CalibrationOptions::Check() const {
   }
   if (lm.blur_profile_stride < 1) err << "solver.blur_profile_stride must be >= 1; ";
   if (lm.loss != "huber" && lm.loss != "none") err << "solver.loss must be \"huber\" or \"none\"; ";
-  if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) || !(lm.huber_scale_mm >= 0.0)) {
+  if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) ||
+      !(lm.huber_scale_mm >= 0.0)) {
     err << "solver: Huber scale settings must be positive; ";
   }
   if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";

@@ -77,7 +77,7 @@ struct LmOptions {
   // Ceres' linear solver (ceres::LinearSolverType names). DENSE_NORMAL_CHOLESKY measured
   // fastest here (docs/validation.md); CGNR needs no dense Jacobian (less memory).
   std::string linear_solver = "DENSE_NORMAL_CHOLESKY";
-  int threads = 0;  // 0: all cores
+  int threads = 0;                  // 0: all cores
   bool dev_every_iteration = true;  // exact DEV in the per-iteration log (one extra pass)
 };
 

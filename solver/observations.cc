@@ -1,11 +1,11 @@
 #include "solver/observations.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <thread>
-
-#include <glog/logging.h>
 
 namespace lpcal {
 

@@ -8,7 +8,8 @@
 //   squared:  rho(s) = s                                  r = e
 //   Huber c:  rho(s) = s (s <= c^2), 2 c sqrt(s) - c^2     r = sign(e) sqrt(2 c |e| - c^2) beyond c
 //             (C1 at |e| = c: r = c, dr/de = 1)
-//   gated g:  rho(s) = s (s < g^2), g^2                    r = sign(e) g beyond g (the paper's gate)
+//   gated g:  rho(s) = s (s < g^2), g^2                    r = sign(e) g beyond g (the paper's
+//   gate)
 #ifndef LPCAL_SOLVER_POINT_LOSS_H_
 #define LPCAL_SOLVER_POINT_LOSS_H_
 

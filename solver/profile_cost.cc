@@ -8,10 +8,15 @@
 namespace lpcal {
 
 ProfileCost::ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange,
-                         const uint16_t* u, const double* v, int num_points, const PlateSurface& surface,
-                         const PointLoss& loss)
-    : plate_(plate), base_from_flange_(base_from_flange), u_(u), v_(v), n_(num_points),
-      surface_(surface), loss_(loss) {
+                         const uint16_t* u, const double* v, int num_points,
+                         const PlateSurface& surface, const PointLoss& loss)
+    : plate_(plate),
+      base_from_flange_(base_from_flange),
+      u_(u),
+      v_(v),
+      n_(num_points),
+      surface_(surface),
+      loss_(loss) {
   set_num_residuals(num_points);
   mutable_parameter_block_sizes()->assign({kNumIntrinsics, kPoseSize, kPoseSize});
 }

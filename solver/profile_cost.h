@@ -14,9 +14,9 @@
 #ifndef LPCAL_SOLVER_PROFILE_COST_H_
 #define LPCAL_SOLVER_PROFILE_COST_H_
 
-#include <cstdint>
-
 #include <ceres/cost_function.h>
+
+#include <cstdint>
 
 #include "model/plate.h"
 #include "model/pose.h"
@@ -27,8 +27,8 @@ namespace lpcal {
 class ProfileCost : public ceres::CostFunction {
  public:
   // u, v point into storage that outlives the cost function.
-  ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange,
-              const uint16_t* u, const double* v, int num_points, const PlateSurface& surface,
+  ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange, const uint16_t* u,
+              const double* v, int num_points, const PlateSurface& surface,
               const PointLoss& loss = PointLoss::Squared());
 
   bool Evaluate(double const* const* parameters, double* residuals,

@@ -3,9 +3,9 @@
 // docs/validation.md and are produced by scripts/validate.sh.
 #include "solver/calibrate.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "model/simulator.h"
 #include "solver/deviation.h"
@@ -58,8 +58,8 @@ TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
   // The fit cannot be worse than the truth on its own data (it minimizes nearly the same sum).
   EXPECT_LE(r.result.dev_mm, r.dev_truth.dev_mm * (1 + 1e-4));
   EXPECT_GE(r.result.dev_mm, r.dev_truth.dev_mm * 0.99);
-  EXPECT_LT(MaxAbs(e, t, {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}), 0.03);          // mm
-  EXPECT_LT(MaxAbs(e, t, {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.015);   // deg
+  EXPECT_LT(MaxAbs(e, t, {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}), 0.03);         // mm
+  EXPECT_LT(MaxAbs(e, t, {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.015);  // deg
   EXPECT_LT(std::abs(e[kF] - t[kF]), 0.006);
   EXPECT_LT(std::abs(e[kAlpha] - t[kAlpha]), 0.003);
   EXPECT_LT(std::abs(e[kL] - t[kL]), 0.02);

@@ -1,10 +1,10 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "io/config_io.h"
 #include "io/input_error.h"
@@ -58,7 +58,8 @@ TEST(ScansIoTest, RoundTrip) {
 TEST(ScansIoTest, OptionalFieldsAndExtraKeys) {
   const ScanSet s = ParseScans(R"({"format": "lpcal-scans/1", "image": {"width": 2},
       "acquired_by": {"software": "x", "list": [1, 2]},
-      "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1.5, null]], "note": "extra"}]})", "mem");
+      "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1.5, null]], "note": "extra"}]})",
+                               "mem");
   EXPECT_EQ(s.scans[0].id, "0");  // default id: the index
   EXPECT_EQ(s.height, 0);
 }
@@ -94,7 +95,8 @@ INSTANTIATE_TEST_SUITE_P(
                "not valid JSON"},
         Defect{"array root", "[1, 2]", "must hold a JSON object"},
         Defect{"missing format", R"({"image": {"width": 3}, "scans": []})", "format: missing"},
-        Defect{"wrong format", R"({"format": "lpcal-config/1", "image": {"width": 3}, "scans": []})",
+        Defect{"wrong format",
+               R"({"format": "lpcal-config/1", "image": {"width": 3}, "scans": []})",
                "expected \"lpcal-scans/1\""},
         Defect{"missing width", R"({"format": "lpcal-scans/1", "image": {}, "scans": []})",
                "image.width: missing"},
@@ -103,40 +105,62 @@ INSTANTIATE_TEST_SUITE_P(
         Defect{"missing scans", R"({"format": "lpcal-scans/1", "image": {"width": 3}})",
                "scans: missing"},
         Defect{"no scans", HEAD R"("scans": []})", "scans: is empty"},
-        Defect{"short row", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1, 2]]}]})",
+        Defect{"short row",
+               HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1, 2]]}]})",
                "scans[0] (id \"a\"): profiles[0]: has 2 values, expected 3"},
-        Defect{"long row", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0],[0,0,0,0,0,0]], "profiles": [[1,2,3],[1,2,3,4]]}]})",
-               "profiles[1]: has 4 values, expected 3"},
-        Defect{"string in row", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1, "x", 3]]}]})",
+        Defect{
+            "long row",
+            HEAD
+            R"("scans": [{"poses": [[0,0,0,0,0,0],[0,0,0,0,0,0]], "profiles": [[1,2,3],[1,2,3,4]]}]})",
+            "profiles[1]: has 4 values, expected 3"},
+        Defect{"string in row",
+               HEAD
+               R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1, "x", 3]]}]})",
                "profiles[0][1]: must be a number"},
-        Defect{"NaN token", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1, NaN, 3]]}]})",
+        Defect{"NaN token",
+               HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1, NaN, 3]]}]})",
                "not valid JSON"},
-        Defect{"unequal counts", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3],[1,2,3]]}]})",
-               "1 poses but 2 profiles"},
+        Defect{
+            "unequal counts",
+            HEAD
+            R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3],[1,2,3]]}]})",
+            "1 poses but 2 profiles"},
         Defect{"empty scan", HEAD R"("scans": [{"id": "e", "poses": [], "profiles": []}]})",
                "scans[0] (id \"e\"): is empty"},
-        Defect{"no detection", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[null,null,null]]}]})",
+        Defect{"no detection",
+               HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[null,null,null]]}]})",
                "has no detected point"},
         Defect{"short pose", HEAD R"("scans": [{"poses": [[0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
                "poses[0]: has 5 values, expected 6"},
-        Defect{"pose string", HEAD R"("scans": [{"poses": [[0,0,"a",0,0,0]], "profiles": [[1,2,3]]}]})",
+        Defect{"pose string",
+               HEAD R"("scans": [{"poses": [[0,0,"a",0,0,0]], "profiles": [[1,2,3]]}]})",
                "poses[0][2]: a pose value must be a number"},
         Defect{"missing profiles", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]]}]})",
                "\"profiles\" is missing"},
-        Defect{"v off image", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,20,3]]}]})",
+        Defect{"v off image",
+               HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,20,3]]}]})",
                "profiles[0][1]: v = 20 lies outside the image"},
         Defect{"metres", HEAD R"("scans": [{"poses": [[0,0,1e5,0,0,0]], "profiles": [[1,2,3]]}]})",
                "must be in millimetres"},
-        Defect{"radians?", HEAD R"("scans": [{"poses": [[0,0,0,0,0,400]], "profiles": [[1,2,3]]}]})",
+        Defect{"radians?",
+               HEAD R"("scans": [{"poses": [[0,0,0,0,0,400]], "profiles": [[1,2,3]]}]})",
                "must be in degrees"},
-        Defect{"duplicate id", HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]},
+        Defect{"duplicate id",
+               HEAD R"("scans": [{"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]},
                                               {"id": "a", "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
                "id \"a\" is used by an earlier scan"},
-        Defect{"duplicate key", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
-               "appears twice"},
-        Defect{"unknown convention", HEAD R"("pose_convention": "zyx_euler_rad", "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
-               "unknown convention \"zyx_euler_rad\""},
-        Defect{"profiles not array", HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": 3}]})",
+        Defect{
+            "duplicate key",
+            HEAD
+            R"("scans": [{"poses": [[0,0,0,0,0,0]], "poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
+            "appears twice"},
+        Defect{
+            "unknown convention",
+            HEAD
+            R"("pose_convention": "zyx_euler_rad", "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1,2,3]]}]})",
+            "unknown convention \"zyx_euler_rad\""},
+        Defect{"profiles not array",
+               HEAD R"("scans": [{"poses": [[0,0,0,0,0,0]], "profiles": 3}]})",
                "must be an array of rows"}),
     [](const ::testing::TestParamInfo<Defect>& info) {
       std::string n = info.param.name;
@@ -156,7 +180,8 @@ TEST(ScansIoTest, MissingFileNamesIt) {
 }
 
 TEST(ConfigIoTest, DefaultsAndRoundTrip) {
-  const CalibrationOptions d = ParseConfig(nlohmann::ordered_json::parse(R"({"format": "lpcal-config/1"})"), "c");
+  const CalibrationOptions d =
+      ParseConfig(nlohmann::ordered_json::parse(R"({"format": "lpcal-config/1"})"), "c");
   EXPECT_EQ(d.values, DefaultParamValues());
   EXPECT_EQ(d.optimize, DefaultOptimizeFlags());
   EXPECT_FALSE(d.optimize[kTheta]);
@@ -207,14 +232,17 @@ TEST(ConfigIoTest, Defects) {
                     "parameters.f.value: must be a number");
   ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"optimize": true}}})",
                     "parameters.f: \"value\" is missing");
-  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"value": 8, "optimise": true}}})",
-                    "parameters.f.optimise: unknown key");
+  ExpectConfigError(
+      R"({"format": "lpcal-config/1", "parameters": {"f": {"value": 8, "optimise": true}}})",
+      "parameters.f.optimise: unknown key");
   ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"value": -1}}})",
                     "f must be > 0");
   ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"alpha": {"value": 95}}})",
                     "alpha must lie in (0, 90)");
-  ExpectConfigError(R"({"format": "lpcal-config/1", "reduction": {"dN": 0}})", "dN and dM must be >= 1");
-  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"methd": "lm"}})", "solver.methd: unknown key");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "reduction": {"dN": 0}})",
+                    "dN and dM must be >= 1");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"methd": "lm"}})",
+                    "solver.methd: unknown key");
   ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"method": "newton"}})",
                     "solver.method must be");
   ExpectConfigError(R"({"format": "lpcal-config/1", "plate": {"radius_mm": 3}})", "groove");
@@ -223,8 +251,8 @@ TEST(ConfigIoTest, Defects) {
 TEST(ConfigIoTest, NothingFree) {
   std::string text = R"({"format": "lpcal-config/1", "parameters": {)";
   for (int i = 0; i < kNumParams; ++i) {
-    text += std::string(i ? "," : "") + "\"" + ParamName(i) + "\": {\"value\": " +
-            std::to_string(DefaultParamValues()[i]) + ", \"optimize\": false}";
+    text += std::string(i ? "," : "") + "\"" + ParamName(i) +
+            "\": {\"value\": " + std::to_string(DefaultParamValues()[i]) + ", \"optimize\": false}";
   }
   text += "}}";
   ExpectConfigError(text.c_str(), "nothing to calibrate");

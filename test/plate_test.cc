@@ -1,10 +1,10 @@
 #include "model/plate.h"
 
-#include <cmath>
-#include <random>
-
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
 
 namespace lpcal {
 namespace {
@@ -21,12 +21,12 @@ TEST(PlateTest, GrooveLayout) {
 
 // Ref at hand-computed points (MODEL-NOTES eqs. 13-14 as corrected).
 TEST(PlateTest, ExactHeightAtKnownPoints) {
-  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 12.5), 0.0);     // between grooves
-  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 0.0, 12.5), -6.5);     // central groove bottom
-  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 25.0, 12.5), -4.0);    // small groove bottom
-  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, -25.0, 12.5), -4.0);   // both halves of a groove
-  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 0.0), -6.5);     // central y-groove
-  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 0.0, 0.0), -6.5);      // crossing: deepest wins
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 12.5), 0.0);    // between grooves
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 0.0, 12.5), -6.5);    // central groove bottom
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 25.0, 12.5), -4.0);   // small groove bottom
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, -25.0, 12.5), -4.0);  // both halves of a groove
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 12.5, 0.0), -6.5);    // central y-groove
+  EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 0.0, 0.0), -6.5);     // crossing: deepest wins
   EXPECT_DOUBLE_EQ(ExactPlateHeight(kPlate, 25.0, 0.0), -6.5);
   // d = 6 from a small groove: 10 - 4 - sqrt(100 - 36) = -2.
   EXPECT_NEAR(ExactPlateHeight(kPlate, 31.0, 12.5), -2.0, 1e-14);
@@ -77,7 +77,8 @@ TEST(PlateTest, SmoothIsC1) {
     const J c = PlateHeight(kPlate, J(x + 1e-7, 0), J(y + 0.5e-7, 1), b);
     worst_jump = std::max(worst_jump, std::abs(a.v[0] - c.v[0]) + std::abs(a.v[1] - c.v[1]));
     const double h = 1e-6;
-    const double dx = (PlateHeight(kPlate, x + h, y, b) - PlateHeight(kPlate, x - h, y, b)) / (2 * h);
+    const double dx =
+        (PlateHeight(kPlate, x + h, y, b) - PlateHeight(kPlate, x - h, y, b)) / (2 * h);
     EXPECT_NEAR(a.v[0], dx, 1e-4) << x;
   }
   // Curvature is at most ~1/b times the slope change (~2): a 1e-7 step moves the gradient by
@@ -98,20 +99,22 @@ TEST(PlateTest, BlurredProfileIsTheBoxAverage) {
         sum += ExactPlateHeight(kPlate, t, 12.5);  // y = 12.5: between y-grooves
       }
       // Midpoint rule with 2e4 nodes on a profile with slope <= 1.83: error < 1e-6.
-      EXPECT_NEAR(BlurredGrooveProfile(kPlate, x, kPlate.MaxIndexX(), s), sum / n, 1e-6) << s << " " << x;
+      EXPECT_NEAR(BlurredGrooveProfile(kPlate, x, kPlate.MaxIndexX(), s), sum / n, 1e-6)
+          << s << " " << x;
     }
   }
   const double flat = BlurredGrooveProfile(kPlate, 60.0, kPlate.MaxIndexX(), 12.5);
   for (double x = 40.0; x <= 110.0; x += 1.3) {
     EXPECT_NEAR(BlurredGrooveProfile(kPlate, x, kPlate.MaxIndexX(), 12.5), flat, 1e-12) << x;
   }
-  EXPECT_LT(BlurredGrooveProfile(kPlate, 0.0, kPlate.MaxIndexX(), 12.5), flat - 0.5);  // central trough
+  EXPECT_LT(BlurredGrooveProfile(kPlate, 0.0, kPlate.MaxIndexX(), 12.5),
+            flat - 0.5);  // central trough
   using J = ceres::Jet<double, 1>;
   for (double x = -30.0; x <= 30.0; x += 0.01) {
     const J a = BlurredGrooveProfile(kPlate, J(x, 0), kPlate.MaxIndexX(), 4.0);
     const J b = BlurredGrooveProfile(kPlate, J(x + 1e-6, 0), kPlate.MaxIndexX(), 4.0);
     EXPECT_NEAR(a.v[0], (b.a - a.a) / 1e-6, 1e-5) << x;  // derivative is the difference quotient
-    EXPECT_LT(std::abs(a.v[0] - b.v[0]), 1e-5) << x;    // and continuous
+    EXPECT_LT(std::abs(a.v[0] - b.v[0]), 1e-5) << x;     // and continuous
   }
 }
 

@@ -1,11 +1,11 @@
 #include "solver/profile_cost.h"
 
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
 #include <memory>
 #include <random>
 #include <vector>
-
-#include <ceres/gradient_checker.h>
-#include <gtest/gtest.h>
 
 #include "model/simulator.h"
 #include "solver/point_residual.h"
@@ -91,14 +91,15 @@ TEST(ProfileCostTest, GradientChecker) {
   // 1e-3: components near 1e-6 (k2, theta at 0, stepped absolutely) carry ~1e-9 of rounding;
   // a wrong term in the chain rule shows as an O(1) relative error.
   ProfileCost cost(f.plate, f.pose, f.u.data(), f.v.data(), static_cast<int>(f.u.size()), 1.0);
-  ceres::GradientChecker checker(&cost, static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker checker(&cost, static_cast<std::vector<const ceres::Manifold*>*>(nullptr),
+                                 nd);
   ceres::GradientChecker::ProbeResults results;
   EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
 
   std::unique_ptr<ceres::CostFunction> point(
       PointResidual::Create(f.plate, f.pose, f.u[10], f.v[10], 1.0));
-  ceres::GradientChecker point_checker(point.get(),
-                                       static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker point_checker(
+      point.get(), static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
   EXPECT_TRUE(point_checker.Probe(params, 1e-3, &results)) << results.error_log;
 }
 
@@ -151,7 +152,8 @@ TEST(ProfileCostTest, HuberPerPoint) {
   EXPECT_LT(outside, n);
   ceres::NumericDiffOptions nd;
   nd.ridders_relative_initial_step_size = 1e-6;  // see GradientChecker above
-  ceres::GradientChecker checker(&huber, static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker checker(&huber, static_cast<std::vector<const ceres::Manifold*>*>(nullptr),
+                                 nd);
   ceres::GradientChecker::ProbeResults results;
   EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
 }

@@ -1,8 +1,8 @@
 #include "model/simulator.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "model/transform_chain.h"
 
@@ -48,9 +48,9 @@ TEST(SimulatorTest, NoiseFreePointsLieOnTheExactPlate) {
   EXPECT_EQ(n, sim.stats.detected);
   EXPECT_GT(n, 0.99 * 15 * 40 * o.width);
   RecordProperty("worst_mm", std::to_string(worst));
-  std::printf("points %zu, worst |e| %.3g mm, hidden %zu, off plate %zu, off image %zu, ambiguous %zu\n",
-              n, worst, sim.stats.hidden, sim.stats.off_plate, sim.stats.off_image,
-              sim.stats.ambiguous);
+  std::printf(
+      "points %zu, worst |e| %.3g mm, hidden %zu, off plate %zu, off image %zu, ambiguous %zu\n", n,
+      worst, sim.stats.hidden, sim.stats.off_plate, sim.stats.off_image, sim.stats.ambiguous);
 }
 
 // A steep tilt about Y_R makes the camera look past groove walls steeper than its line of

@@ -34,7 +34,8 @@ bool Args::Parse(int argc, char** argv) {
       has_value = true;
     }
     const FlagSpec* spec = Find(a);
-    if (!spec) throw UsageError("unknown flag --" + a + " for 'lpcal " + command_ + "' (see --help)");
+    if (!spec)
+      throw UsageError("unknown flag --" + a + " for 'lpcal " + command_ + "' (see --help)");
     if (spec->value_name.empty()) {
       if (has_value) throw UsageError("--" + a + " takes no value");
       values_[a] = "true";
@@ -57,7 +58,8 @@ std::string Args::Get(const std::string& name) const {
 }
 
 std::string Args::Required(const std::string& name) const {
-  if (!Has(name)) throw UsageError("--" + name + " is required (see 'lpcal " + command_ + " --help')");
+  if (!Has(name))
+    throw UsageError("--" + name + " is required (see 'lpcal " + command_ + " --help')");
   return Get(name);
 }
 
@@ -75,7 +77,8 @@ double Args::GetDouble(const std::string& name) const {
   const std::string v = Get(name);
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0') throw UsageError("--" + name + " must be a number, got '" + v + "'");
+  if (v.empty() || *end != '\0')
+    throw UsageError("--" + name + " must be a number, got '" + v + "'");
   return x;
 }
 
@@ -85,8 +88,10 @@ std::string Args::Help() const {
   for (const FlagSpec& s : specs_) {
     std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
     os << left;
-    if (left.size() < 28) os << std::string(28 - left.size(), ' ');
-    else os << "\n" << std::string(28, ' ');
+    if (left.size() < 28)
+      os << std::string(28 - left.size(), ' ');
+    else
+      os << "\n" << std::string(28, ' ');
     os << s.help;
     if (!s.default_value.empty()) os << " (default: " << s.default_value << ")";
     os << "\n";

@@ -16,7 +16,7 @@ class UsageError : public std::runtime_error {
 };
 
 struct FlagSpec {
-  std::string name;  // without "--"
+  std::string name;        // without "--"
   std::string value_name;  // empty: a boolean flag
   std::string help;
   std::string default_value;

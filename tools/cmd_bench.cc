@@ -43,16 +43,19 @@ int RunBench(int argc, char** argv) {
   const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  const double cpu_s = u.ru_utime.tv_sec + u.ru_stime.tv_sec +
-                       1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  const double cpu_s =
+      u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   std::printf("points            %zu (used %zu)\n", r.points_in_data, r.points_used);
-  std::printf("read scans        %.2f s (peak RSS after reading %.0f MiB)\n", read_s, rss_after_read);
-  std::printf("calibrate         %.2f s (setup %.2f s, solve %.2f s), %d iterations in %zu stages\n",
-              r.seconds_total, r.seconds_setup, r.seconds_solve, r.iterations, r.stages.size());
+  std::printf("read scans        %.2f s (peak RSS after reading %.0f MiB)\n", read_s,
+              rss_after_read);
+  std::printf(
+      "calibrate         %.2f s (setup %.2f s, solve %.2f s), %d iterations in %zu stages\n",
+      r.seconds_total, r.seconds_setup, r.seconds_solve, r.iterations, r.stages.size());
   std::printf("wall time total   %.2f s, CPU time %.2f s, threads %d\n", total_s, cpu_s,
               options.lm.threads);
   std::printf("peak memory       %.0f MiB (max RSS)\n", PeakRssMiB());
-  std::printf("DEV               %.5f mm, %s\n", r.dev_mm, r.converged ? "converged" : "NOT converged");
+  std::printf("DEV               %.5f mm, %s\n", r.dev_mm,
+              r.converged ? "converged" : "NOT converged");
   return r.converged ? 0 : 1;
 }
 

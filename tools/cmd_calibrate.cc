@@ -11,17 +11,18 @@
 namespace lpcal {
 
 int RunCalibrate(int argc, char** argv) {
-  Args args("calibrate",
-            "Finds the profilometer's intrinsics, the hand-eye pose and the plate's pose from\n"
-            "scans of the reference plate (Levenberg-Marquardt on every detected point).\n"
-            "Prints initial, final (and true) values; progress per iteration on stderr.",
-            {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
-             {"config", "FILE", "configuration (lpcal-config/1) or an earlier result", ""},
-             {"out", "FILE", "result (lpcal-result/1)", ""},
-             {"truth", "FILE", "true parameters to print beside the result (simulations)", ""},
-             {"threads", "N", "threads (0: all cores; overrides the configuration)", ""},
-             {"reduction", "NxM", "point-cloud reduction dN x dM (overrides the configuration)", ""},
-             {"quiet", "", "no per-iteration progress", ""}});
+  Args args(
+      "calibrate",
+      "Finds the profilometer's intrinsics, the hand-eye pose and the plate's pose from\n"
+      "scans of the reference plate (Levenberg-Marquardt on every detected point).\n"
+      "Prints initial, final (and true) values; progress per iteration on stderr.",
+      {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
+       {"config", "FILE", "configuration (lpcal-config/1) or an earlier result", ""},
+       {"out", "FILE", "result (lpcal-result/1)", ""},
+       {"truth", "FILE", "true parameters to print beside the result (simulations)", ""},
+       {"threads", "N", "threads (0: all cores; overrides the configuration)", ""},
+       {"reduction", "NxM", "point-cloud reduction dN x dM (overrides the configuration)", ""},
+       {"quiet", "", "no per-iteration progress", ""}});
   if (!args.Parse(argc, argv)) return 0;
   const std::string scans_path = args.Required("scans");
   const std::string config_path = args.Required("config");
@@ -61,9 +62,10 @@ int RunCalibrate(int argc, char** argv) {
   WriteJsonFile(ResultToJson(result, options, prov), out_path);
 
   PrintParameterTable(stdout, result, has_truth ? &truth : nullptr);
-  std::printf("\nDEV %.5f mm (initial %.5f mm) over %zu accepted points, %zu rejected (gate %.3f mm)\n",
-              result.dev_mm, result.dev_initial_mm, result.points_accepted, result.points_rejected,
-              result.gate_mm);
+  std::printf(
+      "\nDEV %.5f mm (initial %.5f mm) over %zu accepted points, %zu rejected (gate %.3f mm)\n",
+      result.dev_mm, result.dev_initial_mm, result.points_accepted, result.points_rejected,
+      result.gate_mm);
   std::printf("%d iterations in %zu stages, %.1f s\n", result.iterations, result.stages.size(),
               result.seconds_total);
   for (const std::string& w : result.warnings) std::printf("warning: %s\n", w.c_str());

@@ -20,7 +20,8 @@ int RunSimulate(int argc, char** argv) {
             "detection noise and robot pose error. Writes the scans (lpcal-scans/1), the true\n"
             "parameters (truth.json, lpcal-result/1) and an initial configuration (Table A1\n"
             "initial values; theta, cU, cV, k2, dU, dV fixed at the truth; lpcal-config/1).",
-            {{"preset", "NAME", "paper | cnc | detection-only (robot error 0.1 mm / 0.01 mm / none)", "paper"},
+            {{"preset", "NAME",
+              "paper | cnc | detection-only (robot error 0.1 mm / 0.01 mm / none)", "paper"},
              {"seed", "N", "seed of every random choice", "1"},
              {"profiles", "N", "profiles per scan (426 = the paper's full density)", "426"},
              {"out-dir", "DIR", "folder for scans.json, truth.json, config.json", "."},
@@ -95,14 +96,16 @@ int RunSimulate(int argc, char** argv) {
                          {"off_plate", st.off_plate},
                          {"off_image", st.off_image},
                          {"ambiguous", st.ambiguous}};
-  truth["note"] = "dev_mm is the gated exact-plate DEV of the simulated (noisy) data at the true "
-                  "parameters";
+  truth["note"] =
+      "dev_mm is the gated exact-plate DEV of the simulated (noisy) data at the true "
+      "parameters";
   WriteScansFile(sim.scans, scans_path);
   WriteJsonFile(truth, truth_path);
   nlohmann::ordered_json config_json = ConfigToJson(config);
-  config_json["comment"] = "written by lpcal simulate: Table A1 initial values; theta, cU, cV, k2, "
-                           "dU, dV fixed at the truth; dev_max_mm = max(0.11, 1.2 x the DEV of the "
-                           "data at the truth)";
+  config_json["comment"] =
+      "written by lpcal simulate: Table A1 initial values; theta, cU, cV, k2, "
+      "dU, dV fixed at the truth; dev_max_mm = max(0.11, 1.2 x the DEV of the "
+      "data at the truth)";
   WriteJsonFile(config_json, config_path);
   std::fprintf(stderr,
                "DEV of the data at the true parameters: %.5f mm (config dev_max_mm %.2f)\n"

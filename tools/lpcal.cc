@@ -1,10 +1,10 @@
 // lpcal: one-step intrinsic + hand-eye calibration of a robot-mounted laser profilometer.
+#include <glog/logging.h>
+
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
-
-#include <glog/logging.h>
 
 #include "io/input_error.h"
 #include "tools/args.h"

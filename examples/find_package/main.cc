@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
   const double robot_pose[6] = {100.0, 1100.0, 50.0, 180.0, 0.0, 0.0};
   double point_in_sensor[3], point_in_base[3];
   lpcal::SensorPointFromPixel<double>(p.data(), 329.0, 247.0, point_in_sensor);
-  const auto base_from_sensor = lpcal::Compose(lpcal::RigidFromPose(robot_pose),
-                                               lpcal::RigidFromPose(p.data() + lpcal::kHandEyeOffset));
+  const auto base_from_sensor = lpcal::Compose(
+      lpcal::RigidFromPose(robot_pose), lpcal::RigidFromPose(p.data() + lpcal::kHandEyeOffset));
   lpcal::Apply(base_from_sensor, point_in_sensor, point_in_base);
   std::printf("%.6f %.6f %.6f\n", point_in_base[0], point_in_base[1], point_in_base[2]);
   return 0;
