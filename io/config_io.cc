@@ -5,6 +5,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <type_traits>
+#include <vector>
 
 #include "io/input_error.h"
 
@@ -125,137 +127,114 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
   }
 }
 
+// One object of the configuration: each Read* takes a key if present; Finish() refuses the
+// keys that nobody took (a typo must not be ignored silently).
+class Section {
+ public:
+  Section(const Reader& r, const ojson& j, std::string place) : r_(r), j_(j), place_(place) {
+    r_.ExpectObject(j_, place_);
+  }
+  void ReadNumber(const char* key, double* out) {
+    if (const ojson* v = Take(key)) *out = r_.Number(*v, Place(key));
+  }
+  void ReadInteger(const char* key, int* out) {
+    if (const ojson* v = Take(key)) *out = r_.Integer(*v, Place(key));
+  }
+  void ReadBool(const char* key, bool* out) {
+    if (const ojson* v = Take(key)) *out = r_.Bool(*v, Place(key));
+  }
+  void ReadString(const char* key, std::string* out) {
+    if (const ojson* v = Take(key)) *out = r_.String(*v, Place(key));
+  }
+  template <typename T>
+  void ReadList(const char* key, std::vector<T>* out) {
+    const ojson* v = Take(key);
+    if (!v) return;
+    if (!v->is_array()) r_.Fail(Place(key), "must be an array");
+    out->clear();
+    for (size_t k = 0; k < v->size(); ++k) {
+      const std::string place = Place(key) + "[" + std::to_string(k) + "]";
+      if constexpr (std::is_same_v<T, int>) {
+        out->push_back(r_.Integer((*v)[k], place));
+      } else {
+        out->push_back(r_.Number((*v)[k], place));
+      }
+    }
+  }
+  void Finish() const { r_.KnownKeys(j_, place_, taken_); }
+
+ private:
+  const ojson* Take(const char* key) {
+    taken_.insert(key);
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  std::string Place(const char* key) const { return place_.empty() ? key : place_ + "." + key; }
+
+  const Reader& r_;
+  const ojson& j_;
+  const std::string place_;
+  std::set<std::string> taken_;
+};
+
 void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
-  r.IfPresent(j, "plate", "", [&](const ojson& s, const std::string& pl) {
-    r.ExpectObject(s, pl);
-    r.KnownKeys(s, pl,
-                {"length_x_mm", "width_y_mm", "pitch_mm", "radius_mm", "depth_mm",
-                 "central_radius_mm", "central_depth_mm"});
+  if (j.contains("plate")) {
+    Section s(r, j["plate"], "plate");
     PlateGeometry& g = o->plate;
-    r.IfPresent(s, "length_x_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.length_x = r.Number(v, p); });
-    r.IfPresent(s, "width_y_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.width_y = r.Number(v, p); });
-    r.IfPresent(s, "pitch_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.pitch = r.Number(v, p); });
-    r.IfPresent(s, "radius_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.radius = r.Number(v, p); });
-    r.IfPresent(s, "depth_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.depth = r.Number(v, p); });
-    r.IfPresent(s, "central_radius_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.central_radius = r.Number(v, p); });
-    r.IfPresent(s, "central_depth_mm", pl,
-                [&](const ojson& v, const std::string& p) { g.central_depth = r.Number(v, p); });
-  });
-  r.IfPresent(j, "gate", "", [&](const ojson& s, const std::string& pl) {
-    r.ExpectObject(s, pl);
-    r.KnownKeys(s, pl, {"max_dz_mm", "max_dzf"});
-    r.IfPresent(s, "max_dz_mm", pl,
-                [&](const ojson& v, const std::string& p) { o->gate.max_dz_mm = r.Number(v, p); });
-    r.IfPresent(s, "max_dzf", pl,
-                [&](const ojson& v, const std::string& p) { o->gate.max_dzf = r.Number(v, p); });
-  });
-  r.IfPresent(j, "clipping", "", [&](const ojson& s, const std::string& pl) {
-    r.ExpectObject(s, pl);
-    r.KnownKeys(s, pl, {"first_profiles", "last_profiles", "left_columns", "right_columns"});
-    r.IfPresent(s, "first_profiles", pl, [&](const ojson& v, const std::string& p) {
-      o->clip.first_profiles = r.Integer(v, p);
-    });
-    r.IfPresent(s, "last_profiles", pl, [&](const ojson& v, const std::string& p) {
-      o->clip.last_profiles = r.Integer(v, p);
-    });
-    r.IfPresent(s, "left_columns", pl, [&](const ojson& v, const std::string& p) {
-      o->clip.left_columns = r.Integer(v, p);
-    });
-    r.IfPresent(s, "right_columns", pl, [&](const ojson& v, const std::string& p) {
-      o->clip.right_columns = r.Integer(v, p);
-    });
-  });
-  r.IfPresent(j, "reduction", "", [&](const ojson& s, const std::string& pl) {
-    r.ExpectObject(s, pl);
-    r.KnownKeys(s, pl, {"dN", "dM"});
-    r.IfPresent(s, "dN", pl,
-                [&](const ojson& v, const std::string& p) { o->reduction.dN = r.Integer(v, p); });
-    r.IfPresent(s, "dM", pl,
-                [&](const ojson& v, const std::string& p) { o->reduction.dM = r.Integer(v, p); });
-  });
-  r.IfPresent(j, "dev_max_mm", "",
-              [&](const ojson& v, const std::string& p) { o->dev_max_mm = r.Number(v, p); });
-  r.IfPresent(j, "solver", "", [&](const ojson& s, const std::string& pl) {
-    r.ExpectObject(s, pl);
-    r.KnownKeys(
-        s, pl,
-        {"method", "blend_schedule_mm", "loss", "huber_scale_mm", "huber_auto_factor",
-         "huber_min_scale_mm", "max_iterations_per_stage", "function_tolerance",
-         "parameter_tolerance", "gradient_tolerance", "early_stage_function_tolerance", "threads",
-         "dev_every_iteration", "linear_solver", "stage_profile_stride", "blur_schedule_mm",
-         "blur_profile_stride", "coarse_stage_function_tolerance", "final_stage_gated"});
+    s.ReadNumber("length_x_mm", &g.length_x);
+    s.ReadNumber("width_y_mm", &g.width_y);
+    s.ReadNumber("pitch_mm", &g.pitch);
+    s.ReadNumber("radius_mm", &g.radius);
+    s.ReadNumber("depth_mm", &g.depth);
+    s.ReadNumber("central_radius_mm", &g.central_radius);
+    s.ReadNumber("central_depth_mm", &g.central_depth);
+    s.Finish();
+  }
+  if (j.contains("gate")) {
+    Section s(r, j["gate"], "gate");
+    s.ReadNumber("max_dz_mm", &o->gate.max_dz_mm);
+    s.ReadNumber("max_dzf", &o->gate.max_dzf);
+    s.Finish();
+  }
+  if (j.contains("clipping")) {
+    Section s(r, j["clipping"], "clipping");
+    s.ReadInteger("first_profiles", &o->clip.first_profiles);
+    s.ReadInteger("last_profiles", &o->clip.last_profiles);
+    s.ReadInteger("left_columns", &o->clip.left_columns);
+    s.ReadInteger("right_columns", &o->clip.right_columns);
+    s.Finish();
+  }
+  if (j.contains("reduction")) {
+    Section s(r, j["reduction"], "reduction");
+    s.ReadInteger("dN", &o->reduction.dN);
+    s.ReadInteger("dM", &o->reduction.dM);
+    s.Finish();
+  }
+  if (j.contains("dev_max_mm")) o->dev_max_mm = r.Number(j["dev_max_mm"], "dev_max_mm");
+  if (j.contains("solver")) {
+    Section s(r, j["solver"], "solver");
     LmOptions& lm = o->lm;
-    r.IfPresent(s, "method", pl,
-                [&](const ojson& v, const std::string& p) { o->method = r.String(v, p); });
-    r.IfPresent(s, "blend_schedule_mm", pl, [&](const ojson& v, const std::string& p) {
-      if (!v.is_array()) r.Fail(p, "must be an array of widths in mm");
-      lm.blend_schedule_mm.clear();
-      for (size_t k = 0; k < v.size(); ++k) {
-        lm.blend_schedule_mm.push_back(r.Number(v[k], p + "[" + std::to_string(k) + "]"));
-      }
-    });
-    r.IfPresent(s, "stage_profile_stride", pl, [&](const ojson& v, const std::string& p) {
-      if (!v.is_array()) r.Fail(p, "must be an array of whole numbers");
-      lm.stage_profile_stride.clear();
-      for (size_t k = 0; k < v.size(); ++k) {
-        lm.stage_profile_stride.push_back(r.Integer(v[k], p + "[" + std::to_string(k) + "]"));
-      }
-    });
-    r.IfPresent(s, "loss", pl,
-                [&](const ojson& v, const std::string& p) { lm.loss = r.String(v, p); });
-    r.IfPresent(s, "huber_scale_mm", pl,
-                [&](const ojson& v, const std::string& p) { lm.huber_scale_mm = r.Number(v, p); });
-    r.IfPresent(s, "huber_auto_factor", pl, [&](const ojson& v, const std::string& p) {
-      lm.huber_auto_factor = r.Number(v, p);
-    });
-    r.IfPresent(s, "huber_min_scale_mm", pl, [&](const ojson& v, const std::string& p) {
-      lm.huber_min_scale_mm = r.Number(v, p);
-    });
-    r.IfPresent(s, "max_iterations_per_stage", pl, [&](const ojson& v, const std::string& p) {
-      lm.max_iterations_per_stage = r.Integer(v, p);
-    });
-    r.IfPresent(s, "function_tolerance", pl, [&](const ojson& v, const std::string& p) {
-      lm.function_tolerance = r.Number(v, p);
-    });
-    r.IfPresent(s, "parameter_tolerance", pl, [&](const ojson& v, const std::string& p) {
-      lm.parameter_tolerance = r.Number(v, p);
-    });
-    r.IfPresent(s, "gradient_tolerance", pl, [&](const ojson& v, const std::string& p) {
-      lm.gradient_tolerance = r.Number(v, p);
-    });
-    r.IfPresent(s, "early_stage_function_tolerance", pl, [&](const ojson& v, const std::string& p) {
-      lm.early_stage_function_tolerance = r.Number(v, p);
-    });
-    r.IfPresent(s, "blur_schedule_mm", pl, [&](const ojson& v, const std::string& p) {
-      if (!v.is_array()) r.Fail(p, "must be an array of half-widths in mm");
-      lm.blur_schedule_mm.clear();
-      for (size_t k = 0; k < v.size(); ++k) {
-        lm.blur_schedule_mm.push_back(r.Number(v[k], p + "[" + std::to_string(k) + "]"));
-      }
-    });
-    r.IfPresent(s, "coarse_stage_function_tolerance", pl,
-                [&](const ojson& v, const std::string& p) {
-                  lm.coarse_stage_function_tolerance = r.Number(v, p);
-                });
-    r.IfPresent(s, "final_stage_gated", pl,
-                [&](const ojson& v, const std::string& p) { lm.final_stage_gated = r.Bool(v, p); });
-    r.IfPresent(s, "blur_profile_stride", pl, [&](const ojson& v, const std::string& p) {
-      lm.blur_profile_stride = r.Integer(v, p);
-    });
-    r.IfPresent(s, "linear_solver", pl,
-                [&](const ojson& v, const std::string& p) { lm.linear_solver = r.String(v, p); });
-    r.IfPresent(s, "threads", pl,
-                [&](const ojson& v, const std::string& p) { lm.threads = r.Integer(v, p); });
-    r.IfPresent(s, "dev_every_iteration", pl, [&](const ojson& v, const std::string& p) {
-      lm.dev_every_iteration = r.Bool(v, p);
-    });
-  });
+    s.ReadString("method", &o->method);
+    s.ReadList("blur_schedule_mm", &lm.blur_schedule_mm);
+    s.ReadInteger("blur_profile_stride", &lm.blur_profile_stride);
+    s.ReadList("blend_schedule_mm", &lm.blend_schedule_mm);
+    s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
+    s.ReadString("loss", &lm.loss);
+    s.ReadBool("final_stage_gated", &lm.final_stage_gated);
+    s.ReadNumber("huber_scale_mm", &lm.huber_scale_mm);
+    s.ReadNumber("huber_auto_factor", &lm.huber_auto_factor);
+    s.ReadNumber("huber_min_scale_mm", &lm.huber_min_scale_mm);
+    s.ReadInteger("max_iterations_per_stage", &lm.max_iterations_per_stage);
+    s.ReadNumber("function_tolerance", &lm.function_tolerance);
+    s.ReadNumber("parameter_tolerance", &lm.parameter_tolerance);
+    s.ReadNumber("gradient_tolerance", &lm.gradient_tolerance);
+    s.ReadNumber("early_stage_function_tolerance", &lm.early_stage_function_tolerance);
+    s.ReadNumber("coarse_stage_function_tolerance", &lm.coarse_stage_function_tolerance);
+    s.ReadString("linear_solver", &lm.linear_solver);
+    s.ReadInteger("threads", &lm.threads);
+    s.ReadBool("dev_every_iteration", &lm.dev_every_iteration);
+    s.Finish();
+  }
 }
 
 }  // namespace
