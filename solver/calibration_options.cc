@@ -39,7 +39,11 @@ std::string CalibrationOptions::Check() const {
     err << "clipping: counts must be >= 0; ";
   }
   if (reduction.dN < 1 || reduction.dM < 1) err << "reduction: dN and dM must be >= 1; ";
-  if (method != "lm" && method != "powell") err << "solver.method must be \"lm\" or \"powell\"; ";
+  if (method == "powell") {
+    err << "solver.method \"powell\" (the paper's optimizer) is not available yet: use \"lm\"; ";
+  } else if (method != "lm") {
+    err << "solver.method must be \"lm\"; ";
+  }
   if (lm.blend_schedule_mm.empty()) err << "solver.blend_schedule_mm is empty; ";
   for (double b : lm.blend_schedule_mm) {
     if (!(b > 0.0 && b <= kMaxBlendMm)) {

@@ -90,7 +90,7 @@ struct CalibrationOptions {
   GateOptions gate;
   ClipOptions clip;
   ReductionOptions reduction;
-  std::string method = "lm";
+  std::string method = "lm";  // "powell" (the paper's method) is reserved, not yet available
   LmOptions lm;
   double dev_max_mm = 0.11;  // the paper's DEV_max: above it, the service warning
 

@@ -245,6 +245,8 @@ TEST(ConfigIoTest, Defects) {
                     "solver.methd: unknown key");
   ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"method": "newton"}})",
                     "solver.method must be");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"method": "powell"}})",
+                    "is not available yet");
   ExpectConfigError(R"({"format": "lpcal-config/1", "plate": {"radius_mm": 3}})", "groove");
 }
 
