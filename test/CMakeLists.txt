@@ -18,3 +18,9 @@ add_test(NAME find_package_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
 
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lpcal>)
+
+if(LPCAL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(residual_benchmark residual_benchmark.cc)
+  target_link_libraries(residual_benchmark PRIVATE lpcal_solver benchmark::benchmark lpcal_options)
+endif()

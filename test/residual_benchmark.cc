@@ -1,0 +1,114 @@
+// Micro-benchmarks of the residual kernel (Google Benchmark; figures are printed, never
+// asserted). Points per second for the residual alone and with the Jacobian, one profile
+// block at a time, and a whole Ceres evaluation with one block per profile against one block
+// per point.
+//   build/test/residual_benchmark [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
+
+#include "model/simulator.h"
+#include "solver/observations.h"
+#include "solver/point_residual.h"
+#include "solver/profile_cost.h"
+
+namespace lpcal {
+namespace {
+
+struct Data {
+  Data() {
+    SimulationOptions o = PresetOptions("detection-only");
+    o.profiles_per_scan = 40;
+    o.step_mm = 119.0 / 39;
+    sim = Simulate(o);
+    obs = BuildObservations(sim.scans, {}, {});
+    params = o.truth;
+    params[kXSZ] += 0.2;  // off the optimum, as during a fit
+  }
+  SimulationOutput sim;
+  Observations obs;
+  ParamVector params;
+  PlateGeometry plate;
+};
+
+const Data& GetData() {
+  static const Data* data = new Data();
+  return *data;
+}
+
+void ProfileKernel(benchmark::State& state, bool jacobian) {
+  const Data& d = GetData();
+  std::vector<std::unique_ptr<ProfileCost>> costs;
+  for (const ProfileObservation& p : d.obs.profiles) {
+    costs.emplace_back(new ProfileCost(d.plate, p.base_from_flange, d.obs.u.data() + p.begin,
+                                       d.obs.v.data() + p.begin, p.end - p.begin, 0.05,
+                                       PointLoss::Huber(0.15)));
+  }
+  ParamVector params = d.params;
+  const double* blocks[3] = {params.data(), params.data() + kHandEyeOffset,
+                             params.data() + kPlateOffset};
+  std::vector<double> r(2000), j0(2000 * 12), j1(2000 * 6), j2(2000 * 6);
+  double* jac[3] = {j0.data(), j1.data(), j2.data()};
+  for (auto _ : state) {
+    for (const auto& c : costs) c->Evaluate(blocks, r.data(), jacobian ? jac : nullptr);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * d.obs.NumPoints());
+  state.counters["points"] = static_cast<double>(d.obs.NumPoints());
+}
+
+void BM_ResidualOnly(benchmark::State& state) { ProfileKernel(state, false); }
+void BM_ResidualAndJacobian(benchmark::State& state) { ProfileKernel(state, true); }
+BENCHMARK(BM_ResidualOnly)->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_ResidualAndJacobian)
+    ->Unit(benchmark::kMillisecond)
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime();
+
+// One Ceres evaluation (residuals + Jacobian) of the whole problem, blocks per profile (arg 0)
+// or per point (arg 1), on `threads` threads (arg 2).
+void BM_CeresEvaluate(benchmark::State& state) {
+  const Data& d = GetData();
+  const bool per_point = state.range(0) == 1;
+  ParamVector params = d.params;
+  ceres::Problem problem;
+  for (const ProfileObservation& p : d.obs.profiles) {
+    if (per_point) {
+      for (uint32_t i = p.begin; i < p.end; ++i) {
+        problem.AddResidualBlock(PointResidual::Create(d.plate, p.base_from_flange, d.obs.u[i],
+                                                       d.obs.v[i], PlateSurface(0.05)),
+                                 nullptr, params.data(), params.data() + kHandEyeOffset,
+                                 params.data() + kPlateOffset);
+      }
+    } else {
+      problem.AddResidualBlock(
+          new ProfileCost(d.plate, p.base_from_flange, d.obs.u.data() + p.begin,
+                          d.obs.v.data() + p.begin, p.end - p.begin, 0.05),
+          nullptr, params.data(), params.data() + kHandEyeOffset, params.data() + kPlateOffset);
+    }
+  }
+  ceres::Problem::EvaluateOptions eo;
+  eo.num_threads = static_cast<int>(state.range(1));
+  double cost;
+  ceres::CRSMatrix jacobian;
+  for (auto _ : state) {
+    problem.Evaluate(eo, &cost, nullptr, nullptr, &jacobian);
+    benchmark::DoNotOptimize(cost);
+  }
+  state.SetItemsProcessed(state.iterations() * d.obs.NumPoints());
+}
+BENCHMARK(BM_CeresEvaluate)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"per_point", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace lpcal
+
+BENCHMARK_MAIN();
