@@ -36,11 +36,12 @@ double RobustSigma(std::vector<double> e) {
 class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
-                   const PlateSurface& surface, Clock::time_point t0, CalibrationResult* result,
-                   const IterationCallbackFn& fn)
+                   int stages, const PlateSurface& surface, Clock::time_point t0,
+                   CalibrationResult* result, const IterationCallbackFn& fn)
       : problem_(problem),
         options_(options),
         stage_(stage),
+        stages_(stages),
         surface_(surface),
         t0_(t0),
         result_(result),
@@ -49,6 +50,7 @@ class ProgressCallback : public ceres::IterationCallback {
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     IterationRecord r;
     r.stage = stage_;
+    r.stages = stages_;
     r.iteration = summary.iteration;
     r.blend_mm = surface_.blend_mm;
     r.blur_mm = surface_.blur_mm;
@@ -67,6 +69,7 @@ class ProgressCallback : public ceres::IterationCallback {
   CalibrationProblem* problem_;
   const CalibrationOptions& options_;
   const int stage_;
+  const int stages_;
   const PlateSurface surface_;
   const Clock::time_point t0_;
   CalibrationResult* result_;
@@ -167,8 +170,12 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     bool extrinsics_only;
   };
   std::vector<StagePlan> plan;
-  for (double blur : options.lm.blur_schedule_mm) {
-    plan.push_back({PlateSurface::Blurred(blur), options.lm.blur_profile_stride, true});
+  bool any_pose_free = false;
+  for (int i = kHandEyeOffset; i < kNumParams; ++i) any_pose_free = any_pose_free || free[i];
+  if (any_pose_free) {  // the coarse stages move only the poses
+    for (double blur : options.lm.blur_schedule_mm) {
+      plan.push_back({PlateSurface::Blurred(blur), options.lm.blur_profile_stride, true});
+    }
   }
   for (size_t k = 0; k < options.lm.blend_schedule_mm.size(); ++k) {
     const int stride =
@@ -224,16 +231,16 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
     so.update_state_every_iteration = true;
-    ProgressCallback callback(&cp, options, static_cast<int>(s), surface, t0, &result,
-                              on_iteration);
+    ProgressCallback callback(&cp, options, static_cast<int>(s), static_cast<int>(plan.size()),
+                              surface, t0, &result, on_iteration);
     so.callbacks.push_back(&callback);
 
     ceres::Solver::Summary summary;
     ceres::Solve(so, problem.get(), &summary);
-    stage.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
     stage.termination = ceres::TerminationTypeToString(summary.termination_type);
     stage.message = summary.message;
-    result.iterations += std::max(0, stage.iterations);
+    result.iterations += stage.iterations;
     if (!summary.IsSolutionUsable()) {
       usable = false;
       result.warnings.push_back("stage " + std::to_string(s) + " failed: " + summary.message);

@@ -48,6 +48,7 @@ class CalibrationProblem {
 
 struct IterationRecord {
   int stage = 0;
+  int stages = 0;         // in this calibration
   int iteration = 0;      // within the stage
   double blend_mm = 0.0;  // smooth stage: blend width
   double blur_mm = 0.0;   // coarse stage: blur half-width

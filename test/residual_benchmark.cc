@@ -4,12 +4,11 @@
 // per point.
 //   build/test/residual_benchmark [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
 
 #include <memory>
 #include <vector>
-
-#include <ceres/crs_matrix.h>
-#include <ceres/problem.h>
 
 #include "model/simulator.h"
 #include "solver/observations.h"

@@ -54,9 +54,8 @@ int RunCalibrate(int argc, char** argv) {
                scans.NumProfiles(), scans.NumPoints());
 
   const bool quiet = args.Flag("quiet");
-  const size_t stages = options.lm.blur_schedule_mm.size() + options.lm.blend_schedule_mm.size();
   const CalibrationResult result = Calibrate(scans, options, [&](const IterationRecord& r) {
-    if (!quiet) PrintProgress(r, stages);
+    if (!quiet) PrintProgress(r);
   });
   Provenance prov{scans_path, config_path, CommandLine("calibrate", argc, argv)};
   WriteJsonFile(ResultToJson(result, options, prov), out_path);

@@ -23,7 +23,7 @@ int RunCompare(int argc, char** argv);
 void PrintParameterTable(std::FILE* out, const CalibrationResult& result, const ParamVector* truth);
 
 // Per-iteration progress line on stderr.
-void PrintProgress(const IterationRecord& r, size_t stages);
+void PrintProgress(const IterationRecord& r);
 
 // Refuses to overwrite an input (throws UsageError).
 void RefuseOverwrite(const std::string& out, const std::string& input);

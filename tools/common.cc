@@ -26,7 +26,7 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const Param
   }
 }
 
-void PrintProgress(const IterationRecord& r, size_t stages) {
+void PrintProgress(const IterationRecord& r) {
   char surface[32];
   if (r.blur_mm > 0.0) {
     std::snprintf(surface, sizeof(surface), "blur %.1f mm ", r.blur_mm);
@@ -35,8 +35,8 @@ void PrintProgress(const IterationRecord& r, size_t stages) {
   }
   char dev[32] = "-";
   if (std::isfinite(r.dev_mm)) std::snprintf(dev, sizeof(dev), "%.5f mm", r.dev_mm);
-  std::fprintf(stderr, "stage %d/%zu  %s  iter %3d  cost %.6e  DEV %s  %.1f s\n", r.stage + 1,
-               stages, surface, r.iteration, r.cost, dev, r.seconds);
+  std::fprintf(stderr, "stage %d/%d  %s  iter %3d  cost %.6e  DEV %s  %.1f s\n", r.stage + 1,
+               r.stages, surface, r.iteration, r.cost, dev, r.seconds);
 }
 
 void RefuseOverwrite(const std::string& out, const std::string& input) {
