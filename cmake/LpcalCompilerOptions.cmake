@@ -7,5 +7,10 @@ target_compile_options(lpcal_options INTERFACE
 if(LPCAL_SANITIZE)
   target_compile_options(lpcal_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Eigen switches to its own aligned malloc when it sees __SANITIZE_ADDRESS__, while
+  # Debian's (unsanitized) Ceres uses plain malloc: matrices allocated on one side and freed
+  # on the other then corrupt the heap (seen in GradientChecker's ProbeResults). Keep plain
+  # malloc on our side too, as glibc already aligns to 16 bytes on x86-64.
+  target_compile_definitions(lpcal_options INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   target_link_options(lpcal_options INTERFACE -fsanitize=address,undefined)
 endif()

@@ -36,12 +36,13 @@ double RobustSigma(std::vector<double> e) {
 class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
-                   int stages, const PlateSurface& surface, Clock::time_point t0,
-                   CalibrationResult* result, const IterationCallbackFn& fn)
+                   int stages, int profile_stride, const PlateSurface& surface,
+                   Clock::time_point t0, CalibrationResult* result, const IterationCallbackFn& fn)
       : problem_(problem),
         options_(options),
         stage_(stage),
         stages_(stages),
+        profile_stride_(profile_stride),
         surface_(surface),
         t0_(t0),
         result_(result),
@@ -57,7 +58,8 @@ class ProgressCallback : public ceres::IterationCallback {
     r.cost = summary.cost;
     r.dev_mm = std::nan("");
     if (options_.lm.dev_every_iteration) {
-      r.dev_mm = ExactDev(problem_->observations(), problem_->values(), options_).dev_mm;
+      r.dev_mm =
+          ExactDev(problem_->observations(), problem_->values(), options_, profile_stride_).dev_mm;
     }
     r.seconds = SecondsSince(t0_);
     result_->history.push_back(r);
@@ -70,6 +72,7 @@ class ProgressCallback : public ceres::IterationCallback {
   const CalibrationOptions& options_;
   const int stage_;
   const int stages_;
+  const int profile_stride_;  // the log's DEV is over the points of the stage
   const PlateSurface surface_;
   const Clock::time_point t0_;
   CalibrationResult* result_;
@@ -232,7 +235,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     so.minimizer_progress_to_stdout = false;
     so.update_state_every_iteration = true;
     ProgressCallback callback(&cp, options, static_cast<int>(s), static_cast<int>(plan.size()),
-                              surface, t0, &result, on_iteration);
+                              usable_stride, surface, t0, &result, on_iteration);
     so.callbacks.push_back(&callback);
 
     ceres::Solver::Summary summary;

@@ -53,7 +53,7 @@ struct IterationRecord {
   double blend_mm = 0.0;  // smooth stage: blend width
   double blur_mm = 0.0;   // coarse stage: blur half-width
   double cost = 0.0;      // Ceres' robust cost
-  double dev_mm = 0.0;    // exact, gated, over the points used (NaN if not computed)
+  double dev_mm = 0.0;    // exact, gated, over the stage's points (NaN if not computed)
   double seconds = 0.0;   // since the start of the calibration
 };
 

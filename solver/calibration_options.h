@@ -40,12 +40,12 @@ struct LmOptions {
   // Blend width b of the smooth plate (model/plate.h) per stage, wide to fine. Wide stages
   // let points that straddle a groove edge pull the fit without stalling on the kink; the
   // last stage's b/4 bias touches only a band of ~b/1.33 mm at each edge.
-  std::vector<double> blend_schedule_mm = {1.0, 0.3, 0.05, 0.005};
+  std::vector<double> blend_schedule_mm = {1.0, 0.3, 0.005};
   // Per stage, every n-th profile is used (missing entries: 1). The wide stages only bring
   // the fit into the basin of the minimum, which a subset of the profiles locates as well;
   // the final stages always use every point. A stride is reduced to 1 when it would leave
   // fewer than 4 profiles per parameter.
-  std::vector<int> stage_profile_stride = {16, 4, 1, 1};
+  std::vector<int> stage_profile_stride = {16, 4, 1};
   // Coarse stages before the blend stages: the box-blurred plate (model/plate.h) with these
   // half-widths, on every blur_profile_stride-th profile, intrinsics held (the coarse surface
   // has the wrong depth profile, the intrinsics must not adapt to it). The first, at half the

@@ -1,5 +1,7 @@
 #include "solver/deviation.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,20 +11,29 @@ namespace lpcal {
 
 std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& params,
                                    const PlateGeometry& plate, const PlateSurface& surface,
-                                   int threads) {
-  std::vector<double> e(obs.NumPoints());
+                                   int threads, int profile_stride) {
+  CHECK_GE(profile_stride, 1);
+  // Output offsets of the selected profiles, so that threads write disjoint slots in order.
+  const size_t n_selected = (obs.profiles.size() + profile_stride - 1) / profile_stride;
+  std::vector<size_t> offset(n_selected + 1, 0);
+  for (size_t j = 0; j < n_selected; ++j) {
+    const ProfileObservation& po = obs.profiles[j * profile_stride];
+    offset[j + 1] = offset[j] + (po.end - po.begin);
+  }
+  std::vector<double> e(offset[n_selected]);
   const double* intr = params.data() + kIntrinsicOffset;
   const double* he = params.data() + kHandEyeOffset;
   const double* pl = params.data() + kPlateOffset;
-  ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
-    for (size_t k = begin; k < end; ++k) {
-      const ProfileObservation& po = obs.profiles[k];
+  ParallelFor(n_selected, threads, [&](size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j) {
+      const ProfileObservation& po = obs.profiles[j * profile_stride];
       const Rigid3<double> plate_from_sensor = PlateFromSensor(he, pl, po.base_from_flange);
+      double* out = e.data() + offset[j];
       for (uint32_t i = po.begin; i < po.end; ++i) {
         double p[3];
         SensorPointFromPixel<double>(intr, obs.u[i], obs.v[i], p);
         Apply(plate_from_sensor, p, p);
-        e[i] = PlateDeviation(plate, p, surface);
+        *out++ = PlateDeviation(plate, p, surface);
       }
     }
   });
@@ -54,8 +65,9 @@ DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gat
 }
 
 DevSummary ExactDev(const Observations& obs, const ParamVector& params,
-                    const CalibrationOptions& options) {
-  return GatedDev(PlateResiduals(obs, params, options.plate, PlateSurface(), options.lm.threads),
+                    const CalibrationOptions& options, int profile_stride) {
+  return GatedDev(PlateResiduals(obs, params, options.plate, PlateSurface(), options.lm.threads,
+                                 profile_stride),
                   options.gate);
 }
 

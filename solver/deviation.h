@@ -13,10 +13,11 @@
 
 namespace lpcal {
 
-// e_i for every observation, in observation order (deterministic for any thread count).
+// e_i for every observation of every `profile_stride`-th profile, in observation order
+// (deterministic for any thread count).
 std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& params,
                                    const PlateGeometry& plate, const PlateSurface& surface,
-                                   int threads);
+                                   int threads, int profile_stride = 1);
 
 struct DevSummary {
   double dev_mm = 0.0;
@@ -29,7 +30,7 @@ DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gat
 
 // Convenience: the exact-plate DEV of `params` over `obs`.
 DevSummary ExactDev(const Observations& obs, const ParamVector& params,
-                    const CalibrationOptions& options);
+                    const CalibrationOptions& options, int profile_stride = 1);
 
 }  // namespace lpcal
 

@@ -11,9 +11,15 @@ lpcal_test(profile_cost_test lpcal_solver)
 lpcal_test(io_test lpcal_io)
 lpcal_test(calibrate_test lpcal_solver)
 
-# find_package(lpcal) from an installed tree.
+# find_package(lpcal) from an installed tree. A sanitized lpcal needs the sanitizer runtime in
+# the consumer's link too.
+set(consumer_link_flags "")
+if(LPCAL_SANITIZE)
+  set(consumer_link_flags "-fsanitize=address,undefined")
+endif()
 add_test(NAME find_package_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCONSUMER_LINK_FLAGS=${consumer_link_flags}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
 
