@@ -9,6 +9,7 @@
 
 #include "model/simulator.h"
 #include "solver/deviation.h"
+#include "test/small_simulation.h"
 
 namespace lpcal {
 namespace {
@@ -30,9 +31,7 @@ struct SimRun {
 // the truth), everything else from Table A1.
 SimRun CalibrateSim(const std::string& preset, int profiles, uint64_t seed) {
   SimRun r;
-  SimulationOptions so = PresetOptions(preset);
-  so.profiles_per_scan = profiles;
-  so.step_mm = 119.0 / (profiles - 1);
+  SimulationOptions so = SmallSimulation(preset, profiles);
   so.seed = seed;
   r.sim = Simulate(so);
   for (int i = 0; i < kNumParams; ++i) {
@@ -76,9 +75,7 @@ TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
 // onto the neighbouring groove (DEV ~0.4 mm, seen at 60 profiles). The coarse stages bring it
 // into the right basin.
 TEST(CalibrateTest, FarStartConvergesThroughCoarseStages) {
-  SimulationOptions so = PresetOptions("detection-only");
-  so.profiles_per_scan = 40;
-  so.step_mm = 119.0 / 39;
+  SimulationOptions so = SmallSimulation("detection-only", 40);
   so.seed = 11;
   const SimulationOutput sim = Simulate(so);
   CalibrationOptions o;
@@ -112,9 +109,7 @@ TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
 
 // Every parameter free: ends without a crash, converged or with a clear warning.
 TEST(CalibrateTest, EverythingFreeEndsCleanly) {
-  SimulationOptions so = PresetOptions("detection-only");
-  so.profiles_per_scan = 12;
-  so.step_mm = 119.0 / 11;
+  SimulationOptions so = SmallSimulation("detection-only", 12);
   const SimulationOutput sim = Simulate(so);
   CalibrationOptions o;
   o.optimize.fill(true);

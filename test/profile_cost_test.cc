@@ -9,6 +9,7 @@
 
 #include "model/simulator.h"
 #include "solver/point_residual.h"
+#include "test/small_simulation.h"
 
 namespace lpcal {
 namespace {
@@ -17,9 +18,7 @@ namespace {
 // points sit on walls, bottoms, flats and blend zones.
 struct Fixture {
   Fixture() {
-    SimulationOptions o = PresetOptions("detection-only");
-    o.profiles_per_scan = 9;
-    o.step_mm = 119.0 / 8;
+    SimulationOptions o = SmallSimulation("detection-only", 9);
     o.plan.resize(2);
     o.plan[1] = {"tilted", 110.0, 10.0, 5.0};
     const SimulationOutput sim = Simulate(o);

@@ -14,15 +14,14 @@
 #include "solver/observations.h"
 #include "solver/point_residual.h"
 #include "solver/profile_cost.h"
+#include "test/small_simulation.h"
 
 namespace lpcal {
 namespace {
 
 struct Data {
   Data() {
-    SimulationOptions o = PresetOptions("detection-only");
-    o.profiles_per_scan = 40;
-    o.step_mm = 119.0 / 39;
+    SimulationOptions o = SmallSimulation("detection-only", 40);
     sim = Simulate(o);
     obs = BuildObservations(sim.scans, {}, {});
     params = o.truth;

@@ -5,15 +5,14 @@
 #include <cmath>
 
 #include "model/transform_chain.h"
+#include "test/small_simulation.h"
 
 namespace lpcal {
 namespace {
 
 SimulationOptions NoiseFree(int profiles) {
-  SimulationOptions o = PresetOptions("detection-only");
+  SimulationOptions o = SmallSimulation("detection-only", profiles);
   o.sigma_v_px = 0.0;
-  o.profiles_per_scan = profiles;
-  o.step_mm = 119.0 / (profiles - 1);
   return o;
 }
 
