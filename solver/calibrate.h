@@ -1,9 +1,11 @@
 // One-step calibration (the paper's section 4.3, with Ceres in place of Powell):
 // minimize sum_i rho(e_i^2) over the free parameters, e_i = Ref_b(X_R, Y_R) - Z_R of every
 // detected point (solver/profile_cost.h), rho = Huber per point (solver/point_loss.h), by
-// Levenberg-Marquardt with dense normal Cholesky, in stages of decreasing blend width b
-// (calibration_options.h). Fixed parameters are held by ceres::SubsetManifold (a whole block:
-// constant). The result's DEV is the paper's: exact plate, gated (solver/deviation.h).
+// Levenberg-Marquardt with dense normal Cholesky, in stages (calibration_options.h): a coarse
+// stage on the box-blurred plate (poses only), then the smooth plate of decreasing blend width
+// b; the final stage minimizes the squares that the paper's gate accepts. Fixed parameters
+// are held by ceres::SubsetManifold (a whole block: constant). The result's DEV is the
+// paper's: exact plate, gated (solver/deviation.h). docs/model.md#solver has the figures.
 #ifndef LPCAL_SOLVER_CALIBRATE_H_
 #define LPCAL_SOLVER_CALIBRATE_H_
 
