@@ -253,7 +253,7 @@ ojson ReadJsonFile(const std::string& path) {
   }
 }
 
-CalibrationOptions ParseConfig(const ojson& j, const std::string& name) {
+CalibrationOptions ParseConfig(const ojson& j, const std::string& name, bool require_free) {
   const Reader r(name);
   r.ExpectObject(j, "");
   if (!j.contains("format"))
@@ -280,7 +280,7 @@ CalibrationOptions ParseConfig(const ojson& j, const std::string& name) {
                          kResultFormat + "\"" +
                          (format == "lpcal-scans/1" ? " (this is a scans file)" : ""));
   }
-  const std::string error = o.Check();
+  const std::string error = o.Check(require_free);
   if (!error.empty()) r.Fail("", "the configuration cannot be used: " + error);
   return o;
 }
@@ -289,7 +289,13 @@ CalibrationOptions ReadConfig(const std::string& path) {
   return ParseConfig(ReadJsonFile(path), path);
 }
 
-ParamVector ReadParameterValues(const std::string& path) { return ReadConfig(path).values; }
+ParamVector ParseParameterValues(const ojson& j, const std::string& name) {
+  return ParseConfig(j, name, /*require_free=*/false).values;
+}
+
+ParamVector ReadParameterValues(const std::string& path) {
+  return ParseParameterValues(ReadJsonFile(path), path);
+}
 
 ojson ConfigToJson(const CalibrationOptions& o) {
   ojson j;

@@ -16,10 +16,14 @@ constexpr const char* kResultFormat = "lpcal-result/1";
 // A configuration, or a result file (its parameters read as initial values, its recorded
 // configuration, if any, as the settings). Throws InputError; the options pass Check().
 CalibrationOptions ReadConfig(const std::string& path);
-CalibrationOptions ParseConfig(const nlohmann::ordered_json& j, const std::string& name);
+// `require_free`: see CalibrationOptions::Check.
+CalibrationOptions ParseConfig(const nlohmann::ordered_json& j, const std::string& name,
+                               bool require_free = true);
 
-// Only the parameter values of a configuration or result file (for --truth, --calibration).
+// Only the parameter values of a configuration or result file (for --truth, --calibration);
+// none needs to be marked optimize.
 ParamVector ReadParameterValues(const std::string& path);
+ParamVector ParseParameterValues(const nlohmann::ordered_json& j, const std::string& name);
 
 // The full configuration, defaults included.
 nlohmann::ordered_json ConfigToJson(const CalibrationOptions& options);

@@ -21,6 +21,21 @@ const char* LpcalGitRevision() { return LPCAL_GIT_REVISION; }
 
 namespace {
 ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+
+// The contract's parameters object: every parameter's value, std (not estimated yet),
+// optimized flag and unit, plus its initial value when given.
+ojson ParametersJson(const ParamVector& values, const ParamFlags& optimized,
+                     const ParamVector* initial) {
+  ojson params = ojson::object();
+  for (int i = 0; i < kNumParams; ++i) {
+    ojson p = {{"value", values[i]}, {"std", nullptr}, {"optimized", optimized[i]}};
+    if (initial) p["initial"] = (*initial)[i];
+    p["unit"] = ParamTable()[i].unit;
+    params[ParamName(i)] = p;
+  }
+  return params;
+}
+
 }  // namespace
 
 ojson ParametersResultJson(const ParamVector& values, const ParamFlags& optimized, double dev_mm) {
@@ -28,14 +43,7 @@ ojson ParametersResultJson(const ParamVector& values, const ParamFlags& optimize
   j["format"] = kResultFormat;
   j["status"] = {{"converged", true}, {"warnings", ojson::array()}};
   j["dev_mm"] = NumberOrNull(dev_mm);
-  ojson params = ojson::object();
-  for (int i = 0; i < kNumParams; ++i) {
-    params[ParamName(i)] = {{"value", values[i]},
-                            {"std", nullptr},
-                            {"optimized", optimized[i]},
-                            {"unit", ParamTable()[i].unit}};
-  }
-  j["parameters"] = params;
+  j["parameters"] = ParametersJson(values, optimized, nullptr);
   return j;
 }
 
@@ -46,15 +54,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
   j["status"] = {{"converged", r.converged}, {"warnings", r.warnings}};
   j["dev_mm"] = NumberOrNull(r.dev_mm);
   j["dev_initial_mm"] = NumberOrNull(r.dev_initial_mm);
-  ojson params = ojson::object();
-  for (int i = 0; i < kNumParams; ++i) {
-    params[ParamName(i)] = {{"value", r.values[i]},
-                            {"std", nullptr},
-                            {"optimized", r.optimized[i]},
-                            {"initial", r.initial[i]},
-                            {"unit", ParamTable()[i].unit}};
-  }
-  j["parameters"] = params;
+  j["parameters"] = ParametersJson(r.values, r.optimized, &r.initial);
   j["points"] = {{"in_data", r.points_in_data},        {"used", r.points_used},
                  {"accepted", r.points_accepted},      {"rejected", r.points_rejected},
                  {"gate_mm", NumberOrNull(r.gate_mm)}, {"profiles_used", r.profiles_used}};

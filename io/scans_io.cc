@@ -244,16 +244,8 @@ class ScansSax : public nlohmann::json_sax<json> {
     return true;
   }
 
-  // After a value inside an array, count it.
-  void Advance() {
-    Frame& top = stack_.back();
-    if (top.ctx == Ctx::kScans || top.ctx == Ctx::kPoses || top.ctx == Ctx::kPoseRow ||
-        top.ctx == Ctx::kProfiles || top.ctx == Ctx::kProfileRow) {
-      ++top.index;
-    } else if (top.ctx == Ctx::kSkip) {
-      ++top.index;
-    }
-  }
+  // After a value, count it (only array frames read the count, as the element index).
+  void Advance() { ++stack_.back().index; }
 
   bool IsIgnoredKey(const Frame& f) const {
     if (f.ctx == Ctx::kRoot)

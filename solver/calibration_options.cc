@@ -14,7 +14,7 @@ CalibrationOptions::CalibrationOptions() {
   }
 }
 
-std::string CalibrationOptions::Check() const {
+std::string CalibrationOptions::Check(bool require_free) const {
   std::ostringstream err;
   for (int i = 0; i < kNumParams; ++i) {
     if (!std::isfinite(values[i])) err << "parameter " << ParamName(i) << " is not finite; ";
@@ -29,7 +29,7 @@ std::string CalibrationOptions::Check() const {
   if (!(values[kDU] > 0.0) || !(values[kDV] > 0.0)) err << "dU and dV must be > 0 mm; ";
   bool any_free = false;
   for (bool b : optimize) any_free = any_free || b;
-  if (!any_free) err << "no parameter is marked optimize: nothing to calibrate; ";
+  if (require_free && !any_free) err << "no parameter is marked optimize: nothing to calibrate; ";
   const std::string plate_error = plate.Check();
   if (!plate_error.empty()) err << plate_error;
   if (!(gate.max_dz_mm > 0.0) || !(gate.max_dzf > 0.0))

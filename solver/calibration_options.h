@@ -95,8 +95,9 @@ struct CalibrationOptions {
   double dev_max_mm = 0.11;  // the paper's DEV_max: above it, the service warning
 
   CalibrationOptions();
-  // Empty if usable; else every problem, separated by "; ".
-  std::string Check() const;
+  // Empty if usable; else every problem, separated by "; ". `require_free`: at least one
+  // parameter must be marked optimize (a calibration needs it; applying one does not).
+  std::string Check(bool require_free = true) const;
 };
 
 }  // namespace lpcal

@@ -72,8 +72,9 @@ TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
 
 // From Table A1 moved by the paper's randomization at its corner (+-5 deg, +-7.5 mm): Y_SZ
 // starts 13.3 mm off, past half the groove pitch, where a fit on the smooth plate alone locks
-// onto the neighbouring groove (DEV ~0.4 mm, seen at 60 profiles). The coarse stages bring it
-// into the right basin.
+// onto the neighbouring groove: on this very data with `blur_schedule_mm: []` it ends at DEV
+// 0.45 mm, 26 mm off (measured with lpcal calibrate). The coarse stage brings it into the
+// right basin.
 TEST(CalibrateTest, FarStartConvergesThroughCoarseStages) {
   SimulationOptions so = SmallSimulation("detection-only", 40);
   so.seed = 11;

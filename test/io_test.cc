@@ -258,6 +258,9 @@ TEST(ConfigIoTest, NothingFree) {
   }
   text += "}}";
   ExpectConfigError(text.c_str(), "nothing to calibrate");
+  // Applying a calibration (reconstruct, compare, --truth) needs values, not a free parameter.
+  const ParamVector v = ParseParameterValues(nlohmann::ordered_json::parse(text), "fixed.json");
+  EXPECT_EQ(v, DefaultParamValues());
 }
 
 }  // namespace

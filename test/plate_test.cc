@@ -113,8 +113,11 @@ TEST(PlateTest, BlurredProfileIsTheBoxAverage) {
   for (double x = -30.0; x <= 30.0; x += 0.01) {
     const J a = BlurredGrooveProfile(kPlate, J(x, 0), kPlate.MaxIndexX(), 4.0);
     const J b = BlurredGrooveProfile(kPlate, J(x + 1e-6, 0), kPlate.MaxIndexX(), 4.0);
-    EXPECT_NEAR(a.v[0], (b.a - a.a) / 1e-6, 1e-5) << x;  // derivative is the difference quotient
-    EXPECT_LT(std::abs(a.v[0] - b.v[0]), 1e-5) << x;     // and continuous
+    // P'' is at most ~(slope 1.83)/(2s) ~ 0.23/mm, so over a 1e-6 mm step the forward
+    // difference is within ~1e-7 of P' and P' moves by ~1e-7: 1e-5 leaves room for rounding
+    // (~1e-10 / 1e-6) and still fails on any jump of the derivative.
+    EXPECT_NEAR(a.v[0], (b.a - a.a) / 1e-6, 1e-5) << x;
+    EXPECT_LT(std::abs(a.v[0] - b.v[0]), 1e-5) << x;
   }
 }
 

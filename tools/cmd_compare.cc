@@ -18,8 +18,11 @@ int RunCompare(int argc, char** argv) {
             {{"result", "FILE", "the calibration to judge", ""},
              {"reference", "FILE", "the calibration (or truth) to compare with", ""}});
   if (!args.Parse(argc, argv)) return 0;
-  const ParamVector a = ReadParameterValues(args.Required("result"));
-  const ParamVector b = ReadParameterValues(args.Required("reference"));
+  const std::string path_a = args.Required("result"), path_b = args.Required("reference");
+  const auto ja = ReadJsonFile(path_a);
+  const auto jb = ReadJsonFile(path_b);
+  const ParamVector a = ParseParameterValues(ja, path_a);
+  const ParamVector b = ParseParameterValues(jb, path_b);
   std::printf("%-7s %-4s %16s %16s %12s\n", "param", "unit", "result", "reference", "difference");
   for (int i = 0; i < kNumParams; ++i) {
     std::printf("%-7s %-4s %16.6f %16.6f %12.6f\n", ParamName(i), ParamTable()[i].unit, a[i], b[i],
@@ -34,8 +37,6 @@ int RunCompare(int argc, char** argv) {
               std::max(max_abs(kXSZ, kRXSZ), max_abs(kXBR, kRXBR)),
               std::max(max_abs(kRXSZ, kXBR), max_abs(kRXBR, kNumParams)));
   // DEVs, when both files are results that carry one.
-  const auto ja = ReadJsonFile(args.Get("result"));
-  const auto jb = ReadJsonFile(args.Get("reference"));
   auto dev = [](const nlohmann::ordered_json& j) {
     auto it = j.find("dev_mm");
     return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");

@@ -15,7 +15,7 @@ const char* LpcalVersionString() {
 void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const ParamVector* truth) {
   std::fprintf(out, "%-7s %-4s %14s %14s", "param", "unit", "initial", "final");
   if (truth) std::fprintf(out, " %14s %12s", "truth", "final-truth");
-  std::fprintf(out, "  %s\n", "");
+  std::fprintf(out, "\n");
   for (int i = 0; i < kNumParams; ++i) {
     std::fprintf(out, "%-7s %-4s %14.6f %14.6f", ParamName(i), ParamTable()[i].unit, r.initial[i],
                  r.values[i]);
