@@ -1,5 +1,6 @@
 #include "io/config_io.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -161,6 +162,9 @@ class Section {
       }
     }
   }
+  // A nested object, or nullptr when absent.
+  const ojson* Child(const char* key) { return Take(key); }
+  std::string Place(const char* key) const { return place_.empty() ? key : place_ + "." + key; }
   void Finish() const { r_.KnownKeys(j_, place_, taken_); }
 
  private:
@@ -169,7 +173,6 @@ class Section {
     auto it = j_.find(key);
     return it == j_.end() ? nullptr : &*it;
   }
-  std::string Place(const char* key) const { return place_.empty() ? key : place_ + "." + key; }
 
   const Reader& r_;
   const ojson& j_;
@@ -219,6 +222,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadInteger("blur_profile_stride", &lm.blur_profile_stride);
     s.ReadList("blend_schedule_mm", &lm.blend_schedule_mm);
     s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
+    s.ReadInteger("min_stage_points", &lm.min_stage_points);
     s.ReadString("loss", &lm.loss);
     s.ReadBool("final_stage_gated", &lm.final_stage_gated);
     s.ReadNumber("huber_scale_mm", &lm.huber_scale_mm);
@@ -233,6 +237,25 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadString("linear_solver", &lm.linear_solver);
     s.ReadInteger("threads", &lm.threads);
     s.ReadBool("dev_every_iteration", &lm.dev_every_iteration);
+    if (const ojson* pj = s.Child("powell")) {
+      Section ps(r, *pj, s.Place("powell"));
+      PowellCalibrationOptions& po = o->powell;
+      ps.ReadInteger("max_iterations", &po.max_iterations);
+      ps.ReadNumber("dev_tolerance", &po.dev_tolerance);
+      ps.ReadInteger("seed", &po.seed);
+      ps.ReadNumber("max_dz_mm", &po.max_dz_mm);
+      ps.ReadNumber("coarse_blur_mm", &po.coarse_blur_mm);
+      ps.ReadNumber("initial_step", &po.search.initial_step);
+      ps.ReadNumber("line_tolerance", &po.search.line_tolerance);
+      ps.ReadNumber("max_step", &po.search.max_step);
+      ps.ReadNumber("sweep_tolerance", &po.search.sweep_tolerance);
+      ps.ReadInteger("max_sweeps", &po.search.max_sweeps);
+      int max_evaluations =
+          static_cast<int>(std::min<long>(po.search.max_evaluations, 1000000000L));
+      ps.ReadInteger("max_evaluations", &max_evaluations);
+      po.search.max_evaluations = max_evaluations;
+      ps.Finish();
+    }
     s.Finish();
   }
 }
@@ -326,6 +349,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
   j["solver"] = {{"method", o.method},
                  {"blend_schedule_mm", o.lm.blend_schedule_mm},
                  {"stage_profile_stride", o.lm.stage_profile_stride},
+                 {"min_stage_points", o.lm.min_stage_points},
                  {"blur_schedule_mm", o.lm.blur_schedule_mm},
                  {"blur_profile_stride", o.lm.blur_profile_stride},
                  {"loss", o.lm.loss},
@@ -341,7 +365,19 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"coarse_stage_function_tolerance", o.lm.coarse_stage_function_tolerance},
                  {"linear_solver", o.lm.linear_solver},
                  {"threads", o.lm.threads},
-                 {"dev_every_iteration", o.lm.dev_every_iteration}};
+                 {"dev_every_iteration", o.lm.dev_every_iteration},
+                 {"powell",
+                  {{"max_iterations", o.powell.max_iterations},
+                   {"dev_tolerance", o.powell.dev_tolerance},
+                   {"seed", o.powell.seed},
+                   {"max_dz_mm", o.powell.max_dz_mm},
+                   {"coarse_blur_mm", o.powell.coarse_blur_mm},
+                   {"initial_step", o.powell.search.initial_step},
+                   {"line_tolerance", o.powell.search.line_tolerance},
+                   {"max_step", o.powell.search.max_step},
+                   {"sweep_tolerance", o.powell.search.sweep_tolerance},
+                   {"max_sweeps", o.powell.search.max_sweeps},
+                   {"max_evaluations", o.powell.search.max_evaluations}}}};
   return j;
 }
 

@@ -69,25 +69,32 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                       {"iterations", s.iterations},
                       {"termination", s.termination},
                       {"message", s.message},
+                      {"evaluations", s.evaluations},
                       {"dev_mm", NumberOrNull(s.dev_mm)}});
   }
-  j["solver"] = {{"method", r.method}, {"iterations", r.iterations}, {"stages", stages}};
+  j["solver"] = {{"method", r.method},
+                 {"iterations", r.iterations},
+                 {"evaluations", r.evaluations},
+                 {"jacobian_evaluations", r.jacobian_evaluations},
+                 {"stages", stages}};
   ojson history = ojson::array();
   for (const IterationRecord& h : r.history) {
-    history.push_back({{"stage", h.stage},
+    history.push_back({{"method", h.method},
+                       {"stage", h.stage},
                        {"iteration", h.iteration},
                        {"blend_mm", h.blend_mm},
                        {"blur_mm", h.blur_mm},
                        {"cost", h.cost},
-                       {"dev_mm", NumberOrNull(h.dev_mm)}});
+                       {"dev_mm", NumberOrNull(h.dev_mm)},
+                       {"evaluations", h.evaluations}});
   }
   j["history"] = history;
   j["configuration"] = ConfigToJson(options);
-  j["provenance"] = {{"lpcal_version", LpcalVersion()},
-                     {"git_revision", LpcalGitRevision()},
-                     {"scans", provenance.scans_path},
-                     {"config", provenance.config_path},
-                     {"command", provenance.command}};
+  j["provenance"] = {
+      {"lpcal_version", LpcalVersion()},  {"git_revision", LpcalGitRevision()},
+      {"scans", provenance.scans_path},   {"scans_sha256", provenance.scans_sha256},
+      {"config", provenance.config_path}, {"config_sha256", provenance.config_sha256},
+      {"command", provenance.command}};
   ojson per_iteration = ojson::array();
   for (const IterationRecord& h : r.history) per_iteration.push_back(h.seconds);
   ojson stage_times = ojson::array();

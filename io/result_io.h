@@ -12,10 +12,14 @@
 
 namespace lpcal {
 
+// Where a result came from: the inputs by name and SHA-256 of their contents (as read), the
+// command line. The seed and every setting are in the result's full configuration.
 struct Provenance {
   std::string scans_path;
   std::string config_path;
   std::string command;
+  std::string scans_sha256;
+  std::string config_sha256;
 };
 
 nlohmann::ordered_json ResultToJson(const CalibrationResult& result,

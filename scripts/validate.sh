@@ -23,5 +23,5 @@ for preset in detection-only cnc paper; do
     grep -E "^(f|alpha|L|k1|p1|p2) |largest|DEV"
 done
 echo "=== bench (detection-only, full density)"
-"$LPCAL" bench --scans "$OUT/detection-only-seed$SEED/scans.json" \
+"$LPCAL" bench --single --scans "$OUT/detection-only-seed$SEED/scans.json" \
   --config "$OUT/detection-only-seed$SEED/config.json"

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "solver/deviation.h"
+#include "solver/powell_calibration.h"
 #include "solver/profile_cost.h"
 
 namespace lpcal {
@@ -37,7 +38,8 @@ class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
                    int stages, int profile_stride, const PlateSurface& surface,
-                   Clock::time_point t0, CalibrationResult* result, const IterationCallbackFn& fn)
+                   Clock::time_point t0, CalibrationResult* result, const IterationCallbackFn& fn,
+                   const std::atomic<bool>* cancel)
       : problem_(problem),
         options_(options),
         stage_(stage),
@@ -46,7 +48,8 @@ class ProgressCallback : public ceres::IterationCallback {
         surface_(surface),
         t0_(t0),
         result_(result),
-        fn_(fn) {}
+        fn_(fn),
+        cancel_(cancel) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     IterationRecord r;
@@ -64,6 +67,10 @@ class ProgressCallback : public ceres::IterationCallback {
     r.seconds = SecondsSince(t0_);
     result_->history.push_back(r);
     if (fn_) fn_(r);
+    if (cancel_ && cancel_->load()) {
+      result_->cancelled = true;
+      return ceres::SOLVER_ABORT;
+    }
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -77,6 +84,7 @@ class ProgressCallback : public ceres::IterationCallback {
   const Clock::time_point t0_;
   CalibrationResult* result_;
   const IterationCallbackFn& fn_;
+  const std::atomic<bool>* cancel_;
 };
 
 }  // namespace
@@ -120,13 +128,137 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
   return problem;
 }
 
+namespace {
+
+// The staged Levenberg-Marquardt solve (the header's description). Returns whether the
+// final stage converged; *dev is the exact gated DEV after the last stage run.
+bool SolveLm(CalibrationProblem* cp, const CalibrationOptions& options, Clock::time_point t0,
+             CalibrationResult* result, const IterationCallbackFn& on_iteration,
+             const std::atomic<bool>* cancel, bool* usable, DevSummary* dev) {
+  const int threads = options.lm.threads > 0
+                          ? options.lm.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // The stages: coarse (blurred plate, intrinsics held), then smooth of decreasing blend.
+  struct StagePlan {
+    PlateSurface surface;
+    int stride;
+    bool extrinsics_only;
+  };
+  std::vector<StagePlan> plan;
+  bool any_pose_free = false;
+  for (int i = kHandEyeOffset; i < kNumParams; ++i) {
+    any_pose_free = any_pose_free || options.optimize[i];
+  }
+  if (any_pose_free) {  // the coarse stages move only the poses
+    for (double blur : options.lm.blur_schedule_mm) {
+      plan.push_back({PlateSurface::Blurred(blur), options.lm.blur_profile_stride, true});
+    }
+  }
+  for (size_t k = 0; k < options.lm.blend_schedule_mm.size(); ++k) {
+    const int stride =
+        k < options.lm.stage_profile_stride.size() ? options.lm.stage_profile_stride[k] : 1;
+    plan.push_back({PlateSurface(options.lm.blend_schedule_mm[k]), stride, false});
+  }
+  bool final_converged = false;
+  const Observations& obs = cp->observations();
+  for (size_t s = 0; s < plan.size() && *usable && !result->cancelled; ++s) {
+    const Clock::time_point ts = Clock::now();
+    const PlateSurface& surface = plan[s].surface;
+    const bool last = (s + 1 == plan.size());
+    StageRecord stage;
+    stage.blend_mm = surface.blend_mm;
+    stage.blur_mm = surface.blur_mm;
+    stage.extrinsics_only = plan[s].extrinsics_only;
+    // The final stage minimizes the squares the gate accepts (the reported DEV itself).
+    PointLoss loss = PointLoss::Squared();
+    if (last && options.lm.final_stage_gated) {
+      stage.gate_mm = dev->gate_mm;
+      loss = PointLoss::Gated(dev->gate_mm);
+    } else if (options.lm.loss == "huber") {
+      double scale = options.lm.huber_scale_mm;
+      if (scale <= 0.0) {
+        const double sigma =
+            RobustSigma(PlateResiduals(obs, cp->values(), options.plate, surface, threads));
+        scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
+      }
+      stage.huber_scale_mm = scale;
+      loss = PointLoss::Huber(scale);
+    }
+    // Coarse and wide stages only bring the fit into the basin: a subset of the profiles is
+    // enough, as long as at least 4 profiles per parameter and min_stage_points remain.
+    const int stride = std::max(1, plan[s].stride);
+    const size_t most = std::min<size_t>(
+        obs.profiles.size() / (4 * kNumParams),
+        obs.NumPoints() / static_cast<size_t>(std::max(1, options.lm.min_stage_points)));
+    const int usable_stride = static_cast<int>(std::max<size_t>(1, std::min<size_t>(stride, most)));
+    stage.profile_stride = usable_stride;
+    std::unique_ptr<ceres::Problem> problem =
+        cp->Build(surface, loss, usable_stride, plan[s].extrinsics_only);
+
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    CHECK(ceres::StringToLinearSolverType(options.lm.linear_solver, &so.linear_solver_type));
+    so.num_threads = threads;
+    so.max_num_iterations = options.lm.max_iterations_per_stage;
+    so.function_tolerance = last                      ? options.lm.function_tolerance
+                            : plan[s].extrinsics_only ? options.lm.coarse_stage_function_tolerance
+                                                      : options.lm.early_stage_function_tolerance;
+    so.parameter_tolerance = options.lm.parameter_tolerance;
+    so.gradient_tolerance = options.lm.gradient_tolerance;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.update_state_every_iteration = true;
+    ProgressCallback callback(cp, options, static_cast<int>(s), static_cast<int>(plan.size()),
+                              usable_stride, surface, t0, result, on_iteration, cancel);
+    so.callbacks.push_back(&callback);
+
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, problem.get(), &summary);
+    stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+    stage.termination = ceres::TerminationTypeToString(summary.termination_type);
+    stage.message = summary.message;
+    result->iterations += stage.iterations;
+    stage.evaluations = summary.num_residual_evaluations;
+    result->evaluations += std::max(0, summary.num_residual_evaluations);
+    result->jacobian_evaluations += std::max(0, summary.num_jacobian_evaluations);
+    if (result->cancelled) {
+      result->warnings.push_back("interrupted during stage " + std::to_string(s) +
+                                 ": the result is incomplete");
+    } else if (!summary.IsSolutionUsable()) {
+      *usable = false;
+      result->warnings.push_back("stage " + std::to_string(s) + " failed: " + summary.message);
+    }
+    if (last) final_converged = summary.termination_type == ceres::CONVERGENCE;
+    if (last && summary.termination_type == ceres::NO_CONVERGENCE) {
+      result->warnings.push_back(
+          "Levenberg-Marquardt did not converge within " +
+          std::to_string(options.lm.max_iterations_per_stage) +
+          " iterations of the final stage; a parameter may be unobservable with this data "
+          "(fix it in the configuration) or the initial values are too far off");
+    }
+    *dev = ExactDev(obs, cp->values(), options);
+    stage.dev_mm = dev->dev_mm;
+    stage.seconds = SecondsSince(ts);
+    stage.seconds_residuals = summary.residual_evaluation_time_in_seconds;
+    stage.seconds_jacobians = summary.jacobian_evaluation_time_in_seconds;
+    stage.seconds_linear_solver = summary.linear_solver_time_in_seconds;
+    stage.seconds_minimizer = summary.minimizer_time_in_seconds;
+    result->stages.push_back(stage);
+  }
+  return final_converged;
+}
+
+}  // namespace
+
 CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& options,
-                            const IterationCallbackFn& on_iteration) {
+                            const IterationCallbackFn& on_iteration,
+                            const std::atomic<bool>* cancel) {
   const std::string error = options.Check();
   CHECK(error.empty()) << error;
   const Clock::time_point t0 = Clock::now();
   CalibrationResult result;
-  result.method = "lm";
+  result.method = options.method;
   result.initial = options.values;
   result.values = options.values;
   result.optimized = options.optimize;
@@ -163,107 +295,17 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   CalibrationProblem cp(obs, options);
   result.seconds_setup = SecondsSince(t0);
 
-  const int threads = options.lm.threads > 0
-                          ? options.lm.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // The stages: coarse (blurred plate, intrinsics held), then smooth of decreasing blend.
-  struct StagePlan {
-    PlateSurface surface;
-    int stride;
-    bool extrinsics_only;
-  };
-  std::vector<StagePlan> plan;
-  bool any_pose_free = false;
-  for (int i = kHandEyeOffset; i < kNumParams; ++i) any_pose_free = any_pose_free || free[i];
-  if (any_pose_free) {  // the coarse stages move only the poses
-    for (double blur : options.lm.blur_schedule_mm) {
-      plan.push_back({PlateSurface::Blurred(blur), options.lm.blur_profile_stride, true});
-    }
-  }
-  for (size_t k = 0; k < options.lm.blend_schedule_mm.size(); ++k) {
-    const int stride =
-        k < options.lm.stage_profile_stride.size() ? options.lm.stage_profile_stride[k] : 1;
-    plan.push_back({PlateSurface(options.lm.blend_schedule_mm[k]), stride, false});
-  }
   bool usable = true;
   bool final_converged = false;
-  DevSummary dev = dev0;  // at the current values, updated after every stage
-  for (size_t s = 0; s < plan.size() && usable; ++s) {
-    const Clock::time_point ts = Clock::now();
-    const PlateSurface& surface = plan[s].surface;
-    const bool last = (s + 1 == plan.size());
-    StageRecord stage;
-    stage.blend_mm = surface.blend_mm;
-    stage.blur_mm = surface.blur_mm;
-    stage.extrinsics_only = plan[s].extrinsics_only;
-    // The final stage minimizes the squares the gate accepts (the reported DEV itself).
-    PointLoss loss = PointLoss::Squared();
-    if (last && options.lm.final_stage_gated) {
-      stage.gate_mm = dev.gate_mm;
-      loss = PointLoss::Gated(dev.gate_mm);
-    } else if (options.lm.loss == "huber") {
-      double scale = options.lm.huber_scale_mm;
-      if (scale <= 0.0) {
-        const double sigma =
-            RobustSigma(PlateResiduals(obs, cp.values(), options.plate, surface, threads));
-        scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
-      }
-      stage.huber_scale_mm = scale;
-      loss = PointLoss::Huber(scale);
-    }
-    // Coarse and wide stages only bring the fit into the basin: a subset of the profiles is
-    // enough, as long as at least 4 profiles per parameter remain.
-    const int stride = std::max(1, plan[s].stride);
-    const int usable_stride =
-        static_cast<size_t>(stride) * 4 * kNumParams > obs.profiles.size() ? 1 : stride;
-    stage.profile_stride = usable_stride;
-    std::unique_ptr<ceres::Problem> problem =
-        cp.Build(surface, loss, usable_stride, plan[s].extrinsics_only);
-
-    ceres::Solver::Options so;
-    so.minimizer_type = ceres::TRUST_REGION;
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    CHECK(ceres::StringToLinearSolverType(options.lm.linear_solver, &so.linear_solver_type));
-    so.num_threads = threads;
-    so.max_num_iterations = options.lm.max_iterations_per_stage;
-    so.function_tolerance = last                      ? options.lm.function_tolerance
-                            : plan[s].extrinsics_only ? options.lm.coarse_stage_function_tolerance
-                                                      : options.lm.early_stage_function_tolerance;
-    so.parameter_tolerance = options.lm.parameter_tolerance;
-    so.gradient_tolerance = options.lm.gradient_tolerance;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    so.update_state_every_iteration = true;
-    ProgressCallback callback(&cp, options, static_cast<int>(s), static_cast<int>(plan.size()),
-                              usable_stride, surface, t0, &result, on_iteration);
-    so.callbacks.push_back(&callback);
-
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, problem.get(), &summary);
-    stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-    stage.termination = ceres::TerminationTypeToString(summary.termination_type);
-    stage.message = summary.message;
-    result.iterations += stage.iterations;
-    if (!summary.IsSolutionUsable()) {
-      usable = false;
-      result.warnings.push_back("stage " + std::to_string(s) + " failed: " + summary.message);
-    }
-    if (last) final_converged = summary.termination_type == ceres::CONVERGENCE;
-    if (last && summary.termination_type == ceres::NO_CONVERGENCE) {
-      result.warnings.push_back(
-          "Levenberg-Marquardt did not converge within " +
-          std::to_string(options.lm.max_iterations_per_stage) +
-          " iterations of the final stage; a parameter may be unobservable with this data "
-          "(fix it in the configuration) or the initial values are too far off");
-    }
+  DevSummary dev = dev0;
+  if (options.method == "powell") {
+    const PowellOutcome outcome = RunPowellCalibration(
+        obs, options, [t0] { return SecondsSince(t0); }, &result, on_iteration, cancel);
+    cp.set_values(outcome.values);
+    final_converged = outcome.stop_rule_met;
     dev = ExactDev(obs, cp.values(), options);
-    stage.dev_mm = dev.dev_mm;
-    stage.seconds = SecondsSince(ts);
-    stage.seconds_residuals = summary.residual_evaluation_time_in_seconds;
-    stage.seconds_jacobians = summary.jacobian_evaluation_time_in_seconds;
-    stage.seconds_linear_solver = summary.linear_solver_time_in_seconds;
-    stage.seconds_minimizer = summary.minimizer_time_in_seconds;
-    result.stages.push_back(stage);
+  } else {
+    final_converged = SolveLm(&cp, options, t0, &result, on_iteration, cancel, &usable, &dev);
   }
   result.seconds_solve = SecondsSince(t0) - result.seconds_setup;
 
@@ -291,7 +333,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
          "contain much that is not the plate (clip it)";
     result.warnings.push_back(w.str());
   }
-  result.converged = usable && final_converged && dev_ok;
+  result.converged = usable && final_converged && dev_ok && !result.cancelled;
   result.seconds_total = SecondsSince(t0);
   return result;
 }

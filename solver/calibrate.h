@@ -1,5 +1,6 @@
-// One-step calibration (the paper's section 4.3, with Ceres in place of Powell):
-// minimize sum_i rho(e_i^2) over the free parameters, e_i = Ref_b(X_R, Y_R) - Z_R of every
+// One-step calibration (the paper's section 4.3). With method "powell" the paper's own
+// // optimizer runs instead (solver/powell_calibration.h); what follows describes "lm", the
+// default: minimize sum_i rho(e_i^2) over the free parameters, e_i = Ref_b(X_R, Y_R) - Z_R of every
 // detected point (solver/profile_cost.h), rho = Huber per point (solver/point_loss.h), by
 // Levenberg-Marquardt with dense normal Cholesky, in stages (calibration_options.h): a coarse
 // stage on the box-blurred plate (poses only), then the smooth plate of decreasing blend width
@@ -11,6 +12,7 @@
 
 #include <ceres/problem.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -48,7 +50,10 @@ class CalibrationProblem {
   ParamVector values_;
 };
 
+// One iteration of LM (a stage's Ceres iteration) or one sweep of Powell's method (stage:
+// the local minimization, the first or a restart).
 struct IterationRecord {
+  std::string method = "lm";
   int stage = 0;
   int stages = 0;         // in this calibration
   int iteration = 0;      // within the stage
@@ -57,6 +62,7 @@ struct IterationRecord {
   double cost = 0.0;      // Ceres' robust cost
   double dev_mm = 0.0;    // exact, gated, over the stage's points (NaN if not computed)
   double seconds = 0.0;   // since the start of the calibration
+  long evaluations = 0;   // Powell: merit evaluations so far (LM: 0)
 };
 
 struct StageRecord {
@@ -68,8 +74,9 @@ struct StageRecord {
   int profile_stride = 1;       // every n-th profile was used in this stage
   int iterations = 0;
   std::string termination;
-  std::string message;  // Ceres' reason for ending the stage
+  std::string message;  // Ceres' (or the Powell search's) reason for ending the stage
   double dev_mm = 0.0;
+  long evaluations = 0;  // LM: residual evaluations; Powell: merit evaluations
   double seconds = 0.0;
   // Ceres' own breakdown of the stage.
   double seconds_residuals = 0.0;
@@ -80,6 +87,7 @@ struct StageRecord {
 
 struct CalibrationResult {
   bool converged = false;
+  bool cancelled = false;  // stopped on request (Ctrl-C) before the end
   std::vector<std::string> warnings;
   std::string method = "lm";
   ParamVector initial{};
@@ -93,7 +101,11 @@ struct CalibrationResult {
   size_t points_accepted = 0;  // by the final gate
   size_t points_rejected = 0;
   size_t profiles_used = 0;
-  int iterations = 0;  // all stages
+  int iterations = 0;  // all stages (Powell: sweeps)
+  // LM: Ceres' residual and Jacobian evaluations of the whole problem; Powell: evaluations of
+  // the merit DEV over all points (jacobian_evaluations 0).
+  long evaluations = 0;
+  long jacobian_evaluations = 0;
   std::vector<StageRecord> stages;
   std::vector<IterationRecord> history;
   double seconds_setup = 0.0;
@@ -104,9 +116,12 @@ struct CalibrationResult {
 using IterationCallbackFn = std::function<void(const IterationRecord&)>;
 
 // options must pass Check() (CHECKed). Data problems (no point, no point on the plate, …)
-// end as a result with converged = false and a warning, never as a crash.
+// end as a result with converged = false and a warning, never as a crash. When *cancel turns
+// true the solve stops after the iteration (LM) or sweep (Powell) under way: the result is
+// then cancelled and not converged.
 CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& options,
-                            const IterationCallbackFn& on_iteration = {});
+                            const IterationCallbackFn& on_iteration = {},
+                            const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace lpcal
 

@@ -39,11 +39,16 @@ std::string CalibrationOptions::Check(bool require_free) const {
     err << "clipping: counts must be >= 0; ";
   }
   if (reduction.dN < 1 || reduction.dM < 1) err << "reduction: dN and dM must be >= 1; ";
-  if (method == "powell") {
-    err << "solver.method \"powell\" (the paper's optimizer) is not available yet: use \"lm\"; ";
-  } else if (method != "lm") {
-    err << "solver.method must be \"lm\"; ";
+  if (method != "lm" && method != "powell") {
+    err << "solver.method must be \"lm\" or \"powell\" (is \"" << method << "\"); ";
   }
+  err << powell.search.Check();
+  if (powell.max_iterations < 1) err << "solver.powell.max_iterations must be >= 1; ";
+  if (!(powell.dev_tolerance > 0.0)) err << "solver.powell.dev_tolerance must be > 0; ";
+  if (!(powell.max_dz_mm > 0.0)) err << "solver.powell.max_dz_mm must be > 0; ";
+  if (!(powell.coarse_blur_mm >= 0.0 && powell.coarse_blur_mm <= 0.5 * plate.pitch))
+    err << "solver.powell.coarse_blur_mm must lie in [0, pitch/2]; ";
+  if (powell.seed < 0) err << "solver.powell.seed must be >= 0; ";
   if (lm.blend_schedule_mm.empty()) err << "solver.blend_schedule_mm is empty; ";
   for (double b : lm.blend_schedule_mm) {
     if (!(b > 0.0 && b <= kMaxBlendMm)) {
@@ -67,6 +72,7 @@ std::string CalibrationOptions::Check(bool require_free) const {
       break;
     }
   }
+  if (lm.min_stage_points < 1) err << "solver.min_stage_points must be >= 1; ";
   if (lm.blur_profile_stride < 1) err << "solver.blur_profile_stride must be >= 1; ";
   if (lm.loss != "huber" && lm.loss != "none") err << "solver.loss must be \"huber\" or \"none\"; ";
   if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) ||

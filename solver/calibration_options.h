@@ -10,6 +10,7 @@
 
 #include "model/parameters.h"
 #include "model/plate.h"
+#include "solver/powell.h"
 
 namespace lpcal {
 
@@ -43,9 +44,12 @@ struct LmOptions {
   std::vector<double> blend_schedule_mm = {1.0, 0.3, 0.005};
   // Per stage, every n-th profile is used (missing entries: 1). The wide stages only bring
   // the fit into the basin of the minimum, which a subset of the profiles locates as well;
-  // the final stages always use every point. A stride is reduced to 1 when it would leave
-  // fewer than 4 profiles per parameter.
+  // the final stages always use every point. A stride is lowered (down to 1) where it would
+  // leave fewer than 4 profiles per parameter or fewer than min_stage_points points: on the
+  // paper simulation at 64x32 (2,310 points) a stride of 2 sent every start into the
+  // 26 deg-off minimum below, at 16x8 (34,020 points) a stride of 3 did not.
   std::vector<int> stage_profile_stride = {16, 4, 1};
+  int min_stage_points = 10000;
   // Coarse stages before the blend stages: the box-blurred plate (model/plate.h) with these
   // half-widths, on every blur_profile_stride-th profile, intrinsics held (the coarse surface
   // has the wrong depth profile, the intrinsics must not adapt to it). The first, at half the
@@ -81,6 +85,43 @@ struct LmOptions {
   bool dev_every_iteration = true;  // exact DEV in the per-iteration log (one extra pass)
 };
 
+// The paper's optimizer (section 4.3, solver/powell_calibration.h): Powell's method on the
+// merit DEV (exact plate, gate of eq. 17) over the free parameters divided by their weights
+// (eq. 15), with random restarts within ±ri (eq. 16).
+struct PowellCalibrationOptions {
+  // The direction-set search. Its sweep tolerance is the paper's ΔDEV (0.02 %); unit steps in
+  // the weighted parameters (1 mm, 0.1 deg, … per Table A1) make the initial bracket step 1
+  // and the line tolerance 1e-3 (1 µm, 1e-4 deg) mean the same for every parameter.
+  // max_step caps every line minimization at 10 units (10 mm, 1 deg, …): with the geometric
+  // bracket growth uncapped, line searches from starts 5-8 deg off leapt into far basins (a
+  // minimum with RY_SZ 22-37 deg off, the plate one or three pitches over), measured on the
+  // paper simulation at 16x8; capped, the same starts kept RY_SZ right.
+  PowellOptions search = [] {
+    PowellOptions o;
+    o.max_step = 10.0;
+    return o;
+  }();
+  // Local minimizations in all (the first and the restarts). The paper's stop rule is met when
+  // a restart changes the best DEV by less than dev_tolerance (relative) and the best DEV is
+  // at most dev_max_mm; the limit reached first means the service warning. From starts
+  // 5 deg / 7.5 mm off Table A1 the search can sit in a wrong minimum (DEV 2-4 mm) for 20
+  // restarts before one jumps out (measured: 23 local minimizations, 70 s at 16x8), so the
+  // limit is generous, as the paper's "many futile iterations" imply.
+  int max_iterations = 100;
+  double dev_tolerance = 2e-4;
+  // maxDZ of eq. 17 in Powell's merit (and its restarts' comparisons); maxDZF is gate.max_dzf.
+  // The paper's initial DEV of 2-6 mm (Figure 11) is over nearly every point, so its maxDZ was
+  // well above that: with the 1 mm of the reported DEV's gate, a start 5 deg off sees only
+  // the points that happen to lie within 1 mm, and the search was measured to stall there
+  // (DEV 0.51 mm, 83 % rejected, on the paper simulation from Table A1).
+  double max_dz_mm = 10.0;
+  // A coarse start before the paper's search: Powell over the free pose parameters alone on
+  // the plate blurred by this half-width (the device of LM's coarse stage, blur_schedule_mm),
+  // then the paper's search on the exact plate from there. 0: the paper's method alone.
+  double coarse_blur_mm = 12.5;
+  int seed = 1;  // of the restarts' random numbers (eq. 16)
+};
+
 struct CalibrationOptions {
   ParamVector values = DefaultParamValues();  // initial (or fixed) values
   ParamFlags optimize = DefaultOptimizeFlags();
@@ -90,8 +131,9 @@ struct CalibrationOptions {
   GateOptions gate;
   ClipOptions clip;
   ReductionOptions reduction;
-  std::string method = "lm";  // "powell" (the paper's method) is reserved, not yet available
-  LmOptions lm;
+  std::string method = "lm";  // "lm" (Ceres) or "powell" (the paper's method)
+  LmOptions lm;               // lm.threads is used by both methods
+  PowellCalibrationOptions powell;
   double dev_max_mm = 0.11;  // the paper's DEV_max: above it, the service warning
 
   CalibrationOptions();

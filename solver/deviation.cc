@@ -40,6 +40,43 @@ std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& p
   return e;
 }
 
+GatedSum GatedSquares(const Observations& obs, const ParamVector& params,
+                      const PlateGeometry& plate, double threshold, int threads,
+                      const PlateSurface& surface) {
+  const size_t n = obs.profiles.size();
+  std::vector<double> sums(n, 0.0);
+  std::vector<uint32_t> counts(n, 0);
+  const double* intr = params.data() + kIntrinsicOffset;
+  const double* he = params.data() + kHandEyeOffset;
+  const double* pl = params.data() + kPlateOffset;
+  ParallelFor(n, threads, [&](size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j) {
+      const ProfileObservation& po = obs.profiles[j];
+      const Rigid3<double> plate_from_sensor = PlateFromSensor(he, pl, po.base_from_flange);
+      double sum = 0.0;
+      uint32_t count = 0;
+      for (uint32_t i = po.begin; i < po.end; ++i) {
+        double p[3];
+        SensorPointFromPixel<double>(intr, obs.u[i], obs.v[i], p);
+        Apply(plate_from_sensor, p, p);
+        const double e = PlateDeviation(plate, p, surface);
+        if (std::abs(e) < threshold) {
+          sum += e * e;
+          ++count;
+        }
+      }
+      sums[j] = sum;
+      counts[j] = count;
+    }
+  });
+  GatedSum out;
+  for (size_t j = 0; j < n; ++j) {
+    out.sum_sq += sums[j];
+    out.accepted += counts[j];
+  }
+  return out;
+}
+
 DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate) {
   DevSummary out;
   double threshold = gate.max_dz_mm;

@@ -28,6 +28,17 @@ struct DevSummary {
 
 DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate);
 
+// Sum of e_i^2 and count over the points with |e_i| < threshold (on `surface`, the exact
+// plate unless told): the paper's merit under a fixed gate, as Powell's method evaluates it.
+// Summed per profile, then in profile order, so the same for any thread count.
+struct GatedSum {
+  double sum_sq = 0.0;
+  size_t accepted = 0;
+};
+GatedSum GatedSquares(const Observations& obs, const ParamVector& params,
+                      const PlateGeometry& plate, double threshold, int threads,
+                      const PlateSurface& surface = PlateSurface());
+
 // Convenience: the exact-plate DEV of `params` over `obs`.
 DevSummary ExactDev(const Observations& obs, const ParamVector& params,
                     const CalibrationOptions& options, int profile_stride = 1);

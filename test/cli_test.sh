@@ -30,6 +30,50 @@ head -c 200 "$WORK/cloud.ply" | grep -q "format binary_little_endian 1.0" || fai
 expect_exit 0 "calibrate from result" "$LPCAL" calibrate --scans "$WORK/scans.json" \
   --config "$WORK/result.json" --out "$WORK/result2.json" --quiet
 
+# The paper's optimizer, and the Powell/LM benchmark in its smoke mode.
+expect_exit 0 "calibrate powell" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" \
+  --out "$WORK/powell.json" --solver powell --reduction 32x4
+grep -q '"method": "powell"' "$WORK/powell.json" || fail "powell result method"
+grep -q "powell local minimization 1/" "$WORK/err" || fail "no powell progress on stderr"
+expect_exit 0 "bench quick" "$LPCAL" bench --scans "$WORK/scans.json" --config "$WORK/config.json" \
+  --truth "$WORK/truth.json" --out "$WORK/bench.json" --quick --reductions 32x8 --repetitions 2
+grep -q '"format": "lpcal-bench/1"' "$WORK/bench.json" || fail "bench format"
+grep -q "<svg" "$WORK/bench.svg" || fail "bench plot"
+grep -q "32x8: Powell/LM median wall time" "$WORK/out" || fail "bench table lacks the time ratio"
+grep -q "\[4/4\] 32x8 powell" "$WORK/err" || fail "bench progress"
+expect_exit 0 "bench single" "$LPCAL" bench --single --scans "$WORK/scans.json" --config "$WORK/config.json"
+grep -q "peak memory" "$WORK/out" || fail "bench --single"
+expect_exit 2 "unknown solver" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" \
+  --out "$WORK/r6.json" --solver newton
+expect_msg 'solver.method must be "lm" or "powell"' "unknown solver"
+expect_exit 2 "bad reduction list" "$LPCAL" bench --scans "$WORK/scans.json" --config "$WORK/config.json" \
+  --out "$WORK/b2.json" --reductions 16x8,0x4
+expect_msg "reduction must look like 16x8" "bad reduction list"
+
+# Interrupted runs: SIGINT stops cleanly (exit 130, nothing written, the old result intact);
+# SIGKILL cannot tear the result (it is renamed into place whole).
+cp "$WORK/result.json" "$WORK/keep.json"
+"$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" --solver powell \
+  --out "$WORK/result.json" --quiet >"$WORK/out" 2>"$WORK/err" &
+pid=$!; sleep 1.5; kill -INT $pid; wait $pid; code=$?
+[ "$code" -eq 130 ] || { cat "$WORK/err"; fail "SIGINT: exit $code, expected 130"; }
+expect_msg "interrupted; nothing written" "SIGINT"
+cmp -s "$WORK/result.json" "$WORK/keep.json" || fail "SIGINT changed the old result"
+"$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" --solver powell \
+  --out "$WORK/result.json" --quiet >/dev/null 2>&1 &
+pid=$!; sleep 1.5; kill -KILL $pid; wait $pid 2>/dev/null
+cmp -s "$WORK/result.json" "$WORK/keep.json" || fail "SIGKILL changed or tore the old result"
+rm -f "$WORK"/.result.json.tmp-* "$WORK"/*tmp-*  # what a killed writer may leave: never the result
+
+# Reruns are identical: the result without its timing object, byte for byte.
+for n in 1 2; do
+  expect_exit 0 "rerun $n" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" \
+    --out "$WORK/same.json" --quiet --threads 2
+  sed '/"timing": {/,$d' "$WORK/same.json" > "$WORK/same$n.txt"
+done
+cmp -s "$WORK/same1.txt" "$WORK/same2.txt" || fail "two identical runs gave different results"
+grep -q '"scans_sha256": "[0-9a-f]\{64\}"' "$WORK/same.json" || fail "no SHA-256 of the scans"
+
 # Usage and input errors: exit 2, a message, no output file.
 expect_exit 2 "no command" "$LPCAL"
 expect_exit 2 "unknown command" "$LPCAL" frobnicate

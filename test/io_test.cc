@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "io/input_error.h"
 #include "io/result_io.h"
 #include "io/scans_io.h"
+#include "io/sha256.h"
 #include "model/simulator.h"
 
 namespace lpcal {
@@ -193,7 +195,21 @@ TEST(ConfigIoTest, DefaultsAndRoundTrip) {
   o.reduction.dN = 16;
   o.lm.blend_schedule_mm = {0.5, 0.05};
   o.gate.max_dzf = 3.0;
+  o.method = "powell";
+  o.powell.max_iterations = 7;
+  o.powell.seed = 42;
+  o.powell.max_dz_mm = 4.5;
+  o.powell.search.line_tolerance = 2e-4;
+  o.powell.search.max_evaluations = 12345;
+  o.lm.min_stage_points = 500;
   const CalibrationOptions b = ParseConfig(ConfigToJson(o), "c");
+  EXPECT_EQ(b.method, "powell");
+  EXPECT_EQ(b.powell.max_iterations, 7);
+  EXPECT_EQ(b.powell.seed, 42);
+  EXPECT_EQ(b.powell.max_dz_mm, 4.5);
+  EXPECT_EQ(b.powell.search.line_tolerance, 2e-4);
+  EXPECT_EQ(b.powell.search.max_evaluations, 12345);
+  EXPECT_EQ(b.lm.min_stage_points, 500);
   EXPECT_EQ(b.values, o.values);
   EXPECT_EQ(b.optimize, o.optimize);
   EXPECT_EQ(b.weight, o.weight);
@@ -245,8 +261,14 @@ TEST(ConfigIoTest, Defects) {
                     "solver.methd: unknown key");
   ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"method": "newton"}})",
                     "solver.method must be");
-  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"method": "powell"}})",
-                    "is not available yet");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"powell": {"max_iteration": 5}}})",
+                    "solver.powell.max_iteration: unknown key");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"powell": {"seed": 1.5}}})",
+                    "solver.powell.seed: must be a whole number");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"powell": {"line_tolerance": 0}}})",
+                    "solver.powell.line_tolerance must be > 0");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "solver": {"powell": []}})",
+                    "solver.powell: must be an object");
   ExpectConfigError(R"({"format": "lpcal-config/1", "plate": {"radius_mm": 3}})", "groove");
 }
 
@@ -261,6 +283,33 @@ TEST(ConfigIoTest, NothingFree) {
   // Applying a calibration (reconstruct, compare, --truth) needs values, not a free parameter.
   const ParamVector v = ParseParameterValues(nlohmann::ordered_json::parse(text), "fixed.json");
   EXPECT_EQ(v, DefaultParamValues());
+}
+
+// FIPS 180-4's published examples (and the NIST one-million-'a' vector).
+TEST(Sha256Test, StandardVectors) {
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  // Fed in uneven pieces, the same digest (the block buffering).
+  Sha256 h;
+  const std::string text(1000, 'x');
+  for (size_t i = 0, n = 1; i < text.size(); i += n, n = n % 97 + 13) {
+    h.Update(text.data() + i, std::min(n, text.size() - i));
+  }
+  EXPECT_EQ(Sha256::Hex(h.Finish()), Sha256Hex(text));
+}
+
+TEST(Sha256Test, FileDigestAndMissingFile) {
+  const std::string path = testing::TempDir() + "/sha_test.txt";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "abc";
+  }
+  EXPECT_EQ(Sha256OfFile(path), Sha256Hex("abc"));
+  EXPECT_THROW(Sha256OfFile(path + ".missing"), InputError);
 }
 
 }  // namespace

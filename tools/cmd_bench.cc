@@ -1,62 +1,216 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
+#include "io/atomic_file.h"
+#include "io/benchmark_io.h"
 #include "io/config_io.h"
+#include "io/result_io.h"
 #include "io/scans_io.h"
 #include "solver/calibrate.h"
+#include "solver/method_benchmark.h"
 #include "tools/args.h"
 #include "tools/commands.h"
 
 namespace lpcal {
 
 namespace {
+
 double PeakRssMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss / 1024.0;  // Linux: kilobytes
 }
-}  // namespace
 
-int RunBench(int argc, char** argv) {
-  Args args("bench",
-            "Times one calibration of a scans file and prints wall time, CPU time and peak\n"
-            "memory (figures are printed, never asserted: machines are shared and noisy).",
-            {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
-             {"config", "FILE", "configuration (lpcal-config/1)", ""},
-             {"threads", "N", "threads (0: all cores)", "0"},
-             {"no-dev-log", "", "skip the exact DEV in the per-iteration log", ""}});
-  if (!args.Parse(argc, argv)) return 0;
+// --single: one calibration with the configuration's method, timed.
+int RunSingle(const ScanSet& scans, const CalibrationOptions& options, double read_s,
+              double rss_after_read) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = Clock::now();
-  CalibrationOptions options = ReadConfig(args.Required("config"));
-  options.lm.threads = args.GetInt("threads");
-  if (args.Flag("no-dev-log")) options.lm.dev_every_iteration = false;
-  const std::string error = options.Check();
-  if (!error.empty()) throw UsageError(error);
-  const ScanSet scans = ReadScans(args.Required("scans"));
-  const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double rss_after_read = PeakRssMiB();
   const CalibrationResult r = Calibrate(scans, options);
-  const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double total_s = std::chrono::duration<double>(Clock::now() - t0).count() + read_s;
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   const double cpu_s =
       u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  std::printf("method            %s\n", r.method.c_str());
   std::printf("points            %zu (used %zu)\n", r.points_in_data, r.points_used);
   std::printf("read scans        %.2f s (peak RSS after reading %.0f MiB)\n", read_s,
               rss_after_read);
   std::printf(
-      "calibrate         %.2f s (setup %.2f s, solve %.2f s), %d iterations in %zu stages\n",
-      r.seconds_total, r.seconds_setup, r.seconds_solve, r.iterations, r.stages.size());
+      "calibrate         %.2f s (setup %.2f s, solve %.2f s), %d iterations in %zu stages, "
+      "%ld evaluations\n",
+      r.seconds_total, r.seconds_setup, r.seconds_solve, r.iterations, r.stages.size(),
+      r.evaluations);
   std::printf("wall time total   %.2f s, CPU time %.2f s, threads %d\n", total_s, cpu_s,
               options.lm.threads);
   std::printf("peak memory       %.0f MiB (max RSS)\n", PeakRssMiB());
   std::printf("DEV               %.5f mm, %s\n", r.dev_mm,
               r.converged ? "converged" : "NOT converged");
   return r.converged ? 0 : 1;
+}
+
+std::vector<ReductionOptions> ParseReductions(const std::string& list) {
+  std::vector<ReductionOptions> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(ParseReduction(item));
+  if (out.empty()) throw UsageError("--reductions is empty");
+  return out;
+}
+
+std::vector<std::string> ParseMethods(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item != "lm" && item != "powell")
+      throw UsageError("--methods: \"" + item + "\" is neither lm nor powell");
+    out.push_back(item);
+  }
+  if (out.empty()) throw UsageError("--methods is empty");
+  return out;
+}
+
+std::string Cell(double v, const char* format) {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+void PrintTable(const BenchmarkReport& report) {
+  std::printf("%-8s %-7s %8s %5s %9s %11s %9s %9s %8s %8s %9s %9s\n", "factor", "method", "points",
+              "conv", "median_s", "evaluations", "DEV_full", "DEV_max", "sT_SZ", "sT_BR", "sR_SZ",
+              "sR_BR");
+  for (const BenchmarkSummary& s : report.summaries) {
+    const std::string factor =
+        std::to_string(s.reduction.dN) + "x" + std::to_string(s.reduction.dM);
+    const std::string conv = std::to_string(s.converged) + "/" + std::to_string(s.runs);
+    std::printf(
+        "%-8s %-7s %8zu %5s %9s %11s %9s %9s %8s %8s %9s %9s\n", factor.c_str(), s.method.c_str(),
+        s.points_used, conv.c_str(), Cell(s.median_seconds, "%.3f").c_str(),
+        Cell(s.median_evaluations, "%.0f").c_str(), Cell(s.median_dev_full_mm, "%.5f").c_str(),
+        Cell(s.max_dev_full_mm, "%.5f").c_str(), Cell(s.hand_eye.translation_mm, "%.4f").c_str(),
+        Cell(s.plate.translation_mm, "%.4f").c_str(), Cell(s.hand_eye.rotation_deg, "%.5f").c_str(),
+        Cell(s.plate.rotation_deg, "%.5f").c_str());
+  }
+  std::printf(
+      "(DEV_full: median and largest DEV over every point of the data, mm; sT, sR: spread\n"
+      " of the S-Z and B-R translations [mm] and rotations [deg] over the converged runs)\n");
+  for (const ReductionOptions& r : report.options.reductions) {
+    const BenchmarkSummary* lm = FindSummary(report, "lm", r);
+    const BenchmarkSummary* pw = FindSummary(report, "powell", r);
+    if (!lm || !pw) continue;
+    std::printf(
+        "%dx%d: Powell/LM median wall time %.1f (%.3f s / %.3f s), evaluations %.0f / %.0f\n", r.dN,
+        r.dM, pw->median_seconds / lm->median_seconds, pw->median_seconds, lm->median_seconds,
+        pw->median_evaluations, lm->median_evaluations);
+  }
+}
+
+}  // namespace
+
+int RunBench(int argc, char** argv) {
+  Args args(
+      "bench",
+      "Powell (the paper's method) against Levenberg-Marquardt on one scans file, the paper's\n"
+      "Figure 10 for both: for every reduction factor and repetition, both methods calibrate\n"
+      "from the same randomized hand-eye start. Prints a table, writes the runs and summaries\n"
+      "as JSON and a plot as SVG; one progress line per run on stderr. Figures are printed,\n"
+      "never asserted: machines are shared and noisy. --single times one calibration instead.",
+      {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
+       {"config", "FILE", "configuration (lpcal-config/1)", ""},
+       {"truth", "FILE", "true parameters (simulations): errors in the JSON", ""},
+       {"out", "FILE", "benchmark report (lpcal-bench/1 JSON)", "bench.json"},
+       {"plot", "FILE", "Figure-10 style plot (SVG); default: --out with .svg", ""},
+       {"reductions", "LIST", "reduction factors dNxdM, comma-separated",
+        "8x8,16x8,32x16,64x32,128x64"},
+       {"repetitions", "N", "randomized starts per factor", "8"},
+       {"methods", "LIST", "lm, powell or both", "lm,powell"},
+       {"seed", "N", "seed of the randomized starts", "1"},
+       {"rotation-spread", "DEG", "hand-eye rotations start within +-DEG", "5"},
+       {"translation-spread", "MM", "hand-eye translations start within +-MM", "7.5"},
+       {"threads", "N", "threads (0: all cores)", "0"},
+       {"quick", "", "smoke run: 16x8,32x16,64x32, 2 repetitions (about a minute)", ""},
+       {"single", "", "time one calibration of the configuration (method, memory)", ""},
+       {"no-dev-log", "", "--single: skip the exact DEV in the per-iteration log", ""}});
+  if (!args.Parse(argc, argv)) return 0;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = Clock::now();
+  const std::string scans_path = args.Required("scans");
+  const std::string config_path = args.Required("config");
+  CalibrationOptions options = ReadConfig(config_path);
+  options.lm.threads = args.GetInt("threads");
+  if (args.Flag("no-dev-log")) options.lm.dev_every_iteration = false;
+  const std::string error = options.Check();
+  if (!error.empty()) throw UsageError(error);
+
+  BenchmarkOptions bench;
+  const bool single = args.Flag("single");
+  std::string out_path, plot_path;
+  if (!single) {
+    bench.reductions = ParseReductions(args.Get("reductions"));
+    bench.repetitions = args.GetInt("repetitions");
+    bench.methods = ParseMethods(args.Get("methods"));
+    bench.seed = args.GetInt("seed");
+    bench.rotation_spread_deg = args.GetDouble("rotation-spread");
+    bench.translation_spread_mm = args.GetDouble("translation-spread");
+    if (args.Flag("quick")) {
+      if (!args.Has("reductions")) bench.reductions = {{16, 8}, {32, 16}, {64, 32}};
+      if (!args.Has("repetitions")) bench.repetitions = 2;
+    }
+    const std::string bench_error = bench.Check();
+    if (!bench_error.empty()) throw UsageError(bench_error);
+    out_path = args.Get("out");
+    plot_path = args.Has("plot") ? args.Get("plot") : out_path;
+    if (!args.Has("plot")) {
+      const size_t dot = plot_path.rfind('.');
+      const size_t slash = plot_path.rfind('/');
+      if (dot != std::string::npos && (slash == std::string::npos || dot > slash))
+        plot_path.resize(dot);
+      plot_path += ".svg";
+    }
+    for (const std::string& p : {out_path, plot_path}) {
+      RefuseOverwrite(p, scans_path);
+      RefuseOverwrite(p, config_path);
+      if (args.Has("truth")) RefuseOverwrite(p, args.Get("truth"));
+    }
+    if (out_path == plot_path) throw UsageError("--out and --plot must differ");
+  }
+  ParamVector truth{};
+  const bool has_truth = args.Has("truth");
+  if (has_truth) truth = ReadParameterValues(args.Get("truth"));
+  const ScanSet scans = ReadScans(scans_path);
+  const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (single) return RunSingle(scans, options, read_s, PeakRssMiB());
+
+  std::fprintf(stderr, "%zu scans, %zu points; %zu factors x %d repetitions x %zu methods\n",
+               scans.scans.size(), scans.NumPoints(), bench.reductions.size(), bench.repetitions,
+               bench.methods.size());
+  const BenchmarkReport report = RunMethodBenchmark(
+      scans, options, has_truth ? &truth : nullptr, bench,
+      [](const BenchmarkRun& r, int done, int total) {
+        std::fprintf(stderr,
+                     "[%d/%d] %dx%d %-6s start %d: %.3f s, %ld evaluations, DEV %.5f mm (all "
+                     "points %.5f mm), %s\n",
+                     done, total, r.reduction.dN, r.reduction.dM, r.method.c_str(),
+                     r.repetition + 1, r.seconds, r.evaluations, r.dev_mm, r.dev_full_mm,
+                     r.converged ? "converged" : "NOT converged");
+      });
+  PrintTable(report);
+  WriteJsonFile(
+      BenchmarkReportToJson(report, scans_path, config_path, CommandLine("bench", argc, argv)),
+      out_path);
+  const std::string svg = BenchmarkPlotSvg(report);
+  WriteFileAtomically(plot_path, [&](std::ostream& out) { out << svg; });
+  std::printf("wrote %s and %s (%.0f s in all)\n", out_path.c_str(), plot_path.c_str(),
+              report.seconds_total);
+  return 0;
 }
 
 }  // namespace lpcal

@@ -4,6 +4,7 @@
 #include "io/config_io.h"
 #include "io/result_io.h"
 #include "io/scans_io.h"
+#include "io/sha256.h"
 #include "solver/calibrate.h"
 #include "tools/args.h"
 #include "tools/commands.h"
@@ -14,7 +15,8 @@ int RunCalibrate(int argc, char** argv) {
   Args args(
       "calibrate",
       "Finds the profilometer's intrinsics, the hand-eye pose and the plate's pose from\n"
-      "scans of the reference plate (Levenberg-Marquardt on every detected point).\n"
+      "scans of the reference plate (Levenberg-Marquardt on every detected point, or the\n"
+      "paper's Powell method with --solver powell).\n"
       "Prints initial, final (and true) values; progress per iteration on stderr.",
       {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
        {"config", "FILE", "configuration (lpcal-config/1) or an earlier result", ""},
@@ -22,6 +24,7 @@ int RunCalibrate(int argc, char** argv) {
        {"truth", "FILE", "true parameters to print beside the result (simulations)", ""},
        {"threads", "N", "threads (0: all cores; overrides the configuration)", ""},
        {"reduction", "NxM", "point-cloud reduction dN x dM (overrides the configuration)", ""},
+       {"solver", "NAME", "lm or powell (the paper's method; overrides the configuration)", ""},
        {"quiet", "", "no per-iteration progress", ""}});
   if (!args.Parse(argc, argv)) return 0;
   const std::string scans_path = args.Required("scans");
@@ -33,31 +36,32 @@ int RunCalibrate(int argc, char** argv) {
 
   CalibrationOptions options = ReadConfig(config_path);
   if (args.Has("threads")) options.lm.threads = args.GetInt("threads");
-  if (args.Has("reduction")) {
-    const std::string r = args.Get("reduction");
-    int n = 0, m = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(r.c_str(), "%d%c%d%c", &n, &x, &m, &extra) != 3 || (x != 'x' && x != 'X') ||
-        n < 1 || m < 1) {
-      throw UsageError("--reduction must look like 16x8 (dN x dM, both >= 1), got '" + r + "'");
-    }
-    options.reduction.dN = n;
-    options.reduction.dM = m;
-  }
+  if (args.Has("reduction")) options.reduction = ParseReduction(args.Get("reduction"));
+  if (args.Has("solver")) options.method = args.Get("solver");
   const std::string error = options.Check();
   if (!error.empty()) throw UsageError(error);
   ParamVector truth{};
   const bool has_truth = args.Has("truth");
   if (has_truth) truth = ReadParameterValues(args.Get("truth"));
   const ScanSet scans = ReadScans(scans_path);
+  const Provenance prov{scans_path, config_path, CommandLine("calibrate", argc, argv),
+                        Sha256OfFile(scans_path), Sha256OfFile(config_path)};
   std::fprintf(stderr, "%zu scans, %zu profiles, %zu points\n", scans.scans.size(),
                scans.NumProfiles(), scans.NumPoints());
 
   const bool quiet = args.Flag("quiet");
-  const CalibrationResult result = Calibrate(scans, options, [&](const IterationRecord& r) {
-    if (!quiet) PrintProgress(r);
-  });
-  Provenance prov{scans_path, config_path, CommandLine("calibrate", argc, argv)};
+  const InterruptGuard interrupt;  // Ctrl-C: stop the solve cleanly, write nothing
+  const CalibrationResult result = Calibrate(
+      scans, options,
+      [&](const IterationRecord& r) {
+        if (!quiet) PrintProgress(r);
+      },
+      interrupt.flag());
+  if (result.cancelled) {
+    std::fprintf(stderr, "lpcal calibrate: interrupted; nothing written (%s is unchanged)\n",
+                 out_path.c_str());
+    return kExitInterrupted;
+  }
   WriteJsonFile(ResultToJson(result, options, prov), out_path);
 
   PrintParameterTable(stdout, result, has_truth ? &truth : nullptr);

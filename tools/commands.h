@@ -4,6 +4,7 @@
 #ifndef LPCAL_TOOLS_COMMANDS_H_
 #define LPCAL_TOOLS_COMMANDS_H_
 
+#include <atomic>
 #include <cstdio>
 #include <string>
 
@@ -25,10 +26,27 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& result, const 
 // Per-iteration progress line on stderr.
 void PrintProgress(const IterationRecord& r);
 
+// "16x8" -> dN 16, dM 8 (throws UsageError).
+ReductionOptions ParseReduction(const std::string& text);
+
 // Refuses to overwrite an input (throws UsageError).
 void RefuseOverwrite(const std::string& out, const std::string& input);
 
 std::string CommandLine(const char* command, int argc, char** argv);
+
+// Exit code of a run stopped by Ctrl-C (SIGINT) or SIGTERM: 128 + SIGINT, as a shell reports.
+constexpr int kExitInterrupted = 130;
+
+// While alive, SIGINT and SIGTERM set flag() instead of killing the process (a second signal
+// kills it as usual); the previous handlers come back on destruction.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  const std::atomic<bool>* flag() const;
+};
 const char* LpcalVersionString();
 
 }  // namespace lpcal

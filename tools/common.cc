@@ -1,4 +1,7 @@
+#include <signal.h>
+
 #include <cmath>
+#include <cstdio>
 
 #include "io/atomic_file.h"
 #include "io/result_io.h"
@@ -27,6 +30,13 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const Param
 }
 
 void PrintProgress(const IterationRecord& r) {
+  if (r.method == "powell") {
+    std::fprintf(
+        stderr,
+        "powell local minimization %d/%d  sweep %3d  DEV %.5f mm  %ld evaluations  %.1f s\n",
+        r.stage + 1, r.stages, r.iteration, r.dev_mm, r.evaluations, r.seconds);
+    return;
+  }
   char surface[32];
   if (r.blur_mm > 0.0) {
     std::snprintf(surface, sizeof(surface), "blur %.1f mm ", r.blur_mm);
@@ -39,11 +49,49 @@ void PrintProgress(const IterationRecord& r) {
                r.stages, surface, r.iteration, r.cost, dev, r.seconds);
 }
 
+ReductionOptions ParseReduction(const std::string& text) {
+  int n = 0, m = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &n, &x, &m, &extra) != 3 || (x != 'x' && x != 'X') ||
+      n < 1 || m < 1) {
+    throw UsageError("--reduction must look like 16x8 (dN x dM, both >= 1), got '" + text + "'");
+  }
+  return {n, m};
+}
+
 void RefuseOverwrite(const std::string& out, const std::string& input) {
   if (!input.empty() && (out == input || SameFile(out, input))) {
     throw UsageError("refusing to write " + out + ": it is an input of this run");
   }
 }
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+struct sigaction g_old_int, g_old_term;
+
+extern "C" void OnInterrupt(int) {
+  g_interrupted.store(true);
+  // A second signal ends the process the usual way.
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+}
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_interrupted.store(false);
+  struct sigaction sa {};
+  sa.sa_handler = OnInterrupt;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &g_old_int);
+  sigaction(SIGTERM, &sa, &g_old_term);
+}
+
+InterruptGuard::~InterruptGuard() {
+  sigaction(SIGINT, &g_old_int, nullptr);
+  sigaction(SIGTERM, &g_old_term, nullptr);
+}
+
+const std::atomic<bool>* InterruptGuard::flag() const { return &g_interrupted; }
 
 std::string CommandLine(const char* command, int argc, char** argv) {
   std::string s = std::string("lpcal ") + command;

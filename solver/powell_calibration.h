@@ -1,0 +1,70 @@
+// The paper's optimizer (section 4.3), the baseline that lpcal's Levenberg-Marquardt is
+// measured against (docs/benchmarks.md). Calibrate() runs it for method "powell".
+//
+// Merit. With C the parameter vector and g a gate threshold,
+//   DEV_g(C) = sqrt( Σ_{|e_i| < g} e_i^2 / #{|e_i| < g} ),  e_i = Ref(X_R,i, Y_R,i) - Z_R,i,
+// Ref the EXACT plate (eqs. 12-14), the gate of eq. 17: g = min(maxDZ, maxDZF · DEV^opt), with
+// maxDZ = solver.powell.max_dz_mm (10 mm: the paper's far starts need a wide gate) and maxDZF
+// the gate's. The reported DEV keeps the configuration's gate (1 mm), as for LM.
+// DEV^opt, the current best DEV, is taken afresh at the start of every sweep of the search
+// (the gated DEV, iterated to its fixed point, at the search's current point, which is its best
+// point), and held during the sweep so that every line minimization sees one function. With
+// no accepted point the merit is g; outside the model's domain (f <= 0, L <= 0, α outside
+// (0°, 90°)) it is 1e10.
+//
+// Variables. Only the parameters marked optimize, each divided by its weight (eq. 15):
+//   P_j = C_j / Weight_j,
+// so that a unit step changes DEV comparably for each (Table A1: 1 mm, 0.1°, 0.1 mm for f, …).
+//
+// Coarse start (lpcal's, not the paper's; solver.powell.coarse_blur_mm, 0 turns it off): before
+// the paper's search, Powell over the free pose parameters alone on the box-blurred plate
+// (half-width 12.5 mm: only the central grooves remain), minimizing sqrt(mean Huber rho(e^2))
+// over every point, Huber scale 3 robust sigma at its start: the objective of LM's coarse
+// stage. The paper's gated merit on the exact plate, from hand-eye starts 8-10 deg off,
+// led Powell into minima with RY_SZ 22-37 deg off or the plate a pitch over in 3 of 8 starts
+// (measured at 16x8, docs/benchmarks.md); LM gets this start from its coarse stage too, so
+// the two methods are compared on the same footing.
+//
+// Restarts (eq. 16). After the first local minimum C^opt, each further local minimization
+// starts from C^new_i = C^opt_i + U(-RI_i, RI_i) (only free parameters with RI_i > 0; the random
+// numbers from a seeded 64-bit Mersenne twister, mapped to [0, 1) by their top 53 bits, so the
+// same on every platform). Its result becomes C^opt only when it lowers DEV.
+//
+// Stop rule. After a restart, the relative change of the best DEV is below dev_tolerance
+// (0.02 %: a restart that finds the same minimum or a worse one changes it by nothing) and the
+// best DEV is at most DEV_max. Otherwise the restarts go on to max_iterations local
+// minimizations in all; the result is then not converged and carries the service warning.
+// Without any RI > 0 among the free parameters there is nothing to restart: the first local
+// minimum decides.
+#ifndef LPCAL_SOLVER_POWELL_CALIBRATION_H_
+#define LPCAL_SOLVER_POWELL_CALIBRATION_H_
+
+#include <atomic>
+#include <functional>
+
+#include "model/parameters.h"
+#include "solver/calibrate.h"
+#include "solver/calibration_options.h"
+#include "solver/observations.h"
+
+namespace lpcal {
+
+struct PowellOutcome {
+  ParamVector values{};
+  bool stop_rule_met = false;
+};
+
+// Runs the search over obs from options.values; appends one StageRecord per local
+// minimization, one IterationRecord per sweep (also passed to on_iteration) and the warnings
+// to *result, and sets its iteration and evaluation counts. `elapsed` gives the seconds since
+// the calibration began (for the records). *cancel true stops it after the sweep under way
+// (result->cancelled).
+PowellOutcome RunPowellCalibration(const Observations& obs, const CalibrationOptions& options,
+                                   const std::function<double()>& elapsed,
+                                   CalibrationResult* result,
+                                   const IterationCallbackFn& on_iteration,
+                                   const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_POWELL_CALIBRATION_H_
