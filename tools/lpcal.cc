@@ -18,10 +18,11 @@ const char kUsage[] =
     "  simulate     simulate scans of the reference plate (the paper's set-up)\n"
     "  calibrate    calibrate intrinsics, hand-eye and plate pose from scans\n"
     "  reconstruct  apply a calibration: every detected point into a PLY cloud\n"
-    "  bench        time and peak memory of a calibration\n"
+    "  bench        Powell (the paper's method) against LM, Figure 10; --single: time one run\n"
     "  init-config  write a configuration with every default (the paper's Table A1)\n"
     "  compare      parameter differences between two calibrations (or against a truth)\n\n"
-    "exit codes: 0 ok, 1 the calibration did not converge, 2 bad input or usage\n";
+    "exit codes: 0 ok, 1 the calibration did not converge, 2 bad input or usage,\n"
+    "            130 interrupted (Ctrl-C: nothing written)\n";
 
 }  // namespace
 
