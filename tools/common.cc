@@ -30,11 +30,12 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const Param
 }
 
 void PrintProgress(const IterationRecord& r) {
-  if (r.method == "powell") {
-    std::fprintf(
-        stderr,
-        "powell local minimization %d/%d  sweep %3d  DEV %.5f mm  %ld evaluations  %.1f s\n",
-        r.stage + 1, r.stages, r.iteration, r.dev_mm, r.evaluations, r.seconds);
+  if (r.method == "powell") {  // the coarse start's merit is a Huber RMS on the blurred plate
+    std::fprintf(stderr,
+                 "powell local minimization %d/%d  sweep %3d  %s %.5f mm  %ld evaluations  "
+                 "%.1f s\n",
+                 r.stage + 1, r.stages, r.iteration, r.blur_mm > 0.0 ? "coarse merit" : "DEV",
+                 r.dev_mm, r.evaluations, r.seconds);
     return;
   }
   char surface[32];
