@@ -54,8 +54,12 @@ expect_msg "reduction must look like 16x8" "bad reduction list"
 # SIGKILL cannot tear the result (it is renamed into place whole).
 cp "$WORK/result.json" "$WORK/keep.json"
 "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" --solver powell \
-  --out "$WORK/result.json" --quiet >"$WORK/out" 2>"$WORK/err" &
-pid=$!; sleep 1.5; kill -INT $pid; wait $pid; code=$?
+  --out "$WORK/result.json" >"$WORK/out" 2>"$WORK/err" &
+pid=$!
+for _ in $(seq 300); do  # until the solve runs (its first progress line), at most 30 s
+  grep -q "local minimization" "$WORK/err" && break; sleep 0.1
+done
+kill -INT $pid; wait $pid; code=$?
 [ "$code" -eq 130 ] || { cat "$WORK/err"; fail "SIGINT: exit $code, expected 130"; }
 expect_msg "interrupted; nothing written" "SIGINT"
 cmp -s "$WORK/result.json" "$WORK/keep.json" || fail "SIGINT changed the old result"
