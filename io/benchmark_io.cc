@@ -15,8 +15,6 @@ using ojson = nlohmann::ordered_json;
 
 namespace {
 
-ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
-
 std::string FactorName(const ReductionOptions& r) {
   return std::to_string(r.dN) + "x" + std::to_string(r.dM);
 }

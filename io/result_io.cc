@@ -19,8 +19,9 @@ using ojson = nlohmann::ordered_json;
 const char* LpcalVersion() { return LPCAL_VERSION; }
 const char* LpcalGitRevision() { return LPCAL_GIT_REVISION; }
 
-namespace {
 ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+
+namespace {
 
 // The contract's parameters object: every parameter's value, std (not estimated yet),
 // optimized flag and unit, plus its initial value when given.

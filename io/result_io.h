@@ -33,6 +33,9 @@ nlohmann::ordered_json ParametersResultJson(const ParamVector& values, const Par
 // Atomically, pretty-printed, newline-terminated.
 void WriteJsonFile(const nlohmann::ordered_json& j, const std::string& path);
 
+// v as a JSON number, or null when it is NaN or infinite (JSON has no such numbers).
+nlohmann::ordered_json NumberOrNull(double v);
+
 const char* LpcalVersion();
 const char* LpcalGitRevision();
 

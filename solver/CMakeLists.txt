@@ -7,7 +7,7 @@ target_link_libraries(lpcal_solver PUBLIC lpcal_model Ceres::ceres glog::glog
                       PRIVATE $<BUILD_INTERFACE:lpcal_options>)
 install(TARGETS lpcal_solver EXPORT lpcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES calibrate.h calibration_options.h deviation.h observations.h point_residual.h
+install(FILES calibrate.h calibration_options.h deviation.h observations.h point_residual.h uniform.h
               method_benchmark.h point_loss.h powell.h powell_calibration.h profile_cost.h
               reconstruct.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpcal/solver)

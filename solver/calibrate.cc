@@ -25,15 +25,6 @@ double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// 1.4826 * median |e|: the noise level, robust to outliers and to points off the plate.
-double RobustSigma(std::vector<double> e) {
-  if (e.empty()) return 0.0;
-  for (double& x : e) x = std::abs(x);
-  const size_t mid = e.size() / 2;
-  std::nth_element(e.begin(), e.begin() + mid, e.end());
-  return 1.4826 * e[mid];
-}
-
 class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,

@@ -77,6 +77,14 @@ GatedSum GatedSquares(const Observations& obs, const ParamVector& params,
   return out;
 }
 
+double RobustSigma(std::vector<double> e) {
+  if (e.empty()) return 0.0;
+  for (double& x : e) x = std::abs(x);
+  const size_t mid = e.size() / 2;
+  std::nth_element(e.begin(), e.begin() + mid, e.end());
+  return 1.4826 * e[mid];
+}
+
 DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate) {
   DevSummary out;
   double threshold = gate.max_dz_mm;

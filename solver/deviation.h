@@ -39,6 +39,10 @@ GatedSum GatedSquares(const Observations& obs, const ParamVector& params,
                       const PlateGeometry& plate, double threshold, int threads,
                       const PlateSurface& surface = PlateSurface());
 
+// 1.4826 * median |e| (0 when empty): the noise level, robust to outliers and to points off
+// the plate. Sets the automatic Huber scale (LM's stages, Powell's coarse start).
+double RobustSigma(std::vector<double> residuals);
+
 // Convenience: the exact-plate DEV of `params` over `obs`.
 DevSummary ExactDev(const Observations& obs, const ParamVector& params,
                     const CalibrationOptions& options, int profile_stride = 1);

@@ -11,6 +11,7 @@
 
 #include "solver/deviation.h"
 #include "solver/observations.h"
+#include "solver/uniform.h"
 
 namespace lpcal {
 
@@ -51,8 +52,6 @@ double ErrorNorm(const ParamVector& a, const ParamVector& b, int first) {
   for (int k = 0; k < 3; ++k) sum += (a[first + k] - b[first + k]) * (a[first + k] - b[first + k]);
   return std::sqrt(sum);
 }
-
-double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 

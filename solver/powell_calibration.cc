@@ -12,6 +12,7 @@
 
 #include "solver/deviation.h"
 #include "solver/powell.h"
+#include "solver/uniform.h"
 
 namespace lpcal {
 
@@ -46,10 +47,6 @@ class WeightedParameters {
   const std::vector<int> free_;
 };
 
-// Uniform in [0, 1) from the top 53 bits: the same numbers on every platform (the standard
-// library's distributions are not specified bit for bit).
-double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
-
 }  // namespace
 
 PowellOutcome RunPowellCalibration(const Observations& obs, const CalibrationOptions& given,
@@ -72,6 +69,7 @@ PowellOutcome RunPowellCalibration(const Observations& obs, const CalibrationOpt
     any_restart_interval = any_restart_interval || options.ri[i] > 0.0;
   }
   CHECK(!free.empty());
+  const bool coarse = po.coarse_blur_mm > 0.0 && !free_poses.empty();
 
   // The gated DEV at its fixed point on `surface`, one pass over the points.
   auto fixed_point_dev = [&](const ParamVector& c, const PlateSurface& surface) {
@@ -107,6 +105,7 @@ PowellOutcome RunPowellCalibration(const Observations& obs, const CalibrationOpt
     };
     PowellHooks hooks;
     hooks.begin_sweep = [&](const std::vector<double>& p) {
+      if (huber > 0.0) return;  // the Huber merit has no gate
       const DevSummary d = fixed_point_dev(weighted.ToC(p), surface);
       gate = std::isfinite(d.dev_mm)
                  ? std::min(options.gate.max_dz_mm, options.gate.max_dzf * d.dev_mm)
@@ -116,7 +115,7 @@ PowellOutcome RunPowellCalibration(const Observations& obs, const CalibrationOpt
       IterationRecord r;
       r.method = "powell";
       r.stage = stage;
-      r.stages = po.max_iterations + (po.coarse_blur_mm > 0.0 ? 1 : 0);
+      r.stages = po.max_iterations + (coarse ? 1 : 0);
       r.iteration = s.sweep;
       r.blur_mm = surface.blur_mm;
       r.cost = s.f;
@@ -141,17 +140,16 @@ PowellOutcome RunPowellCalibration(const Observations& obs, const CalibrationOpt
   int stage_index = 0;
   int sweeps_total = 0;
   // The coarse start: the poses alone on the blurred plate (as LM's coarse stage).
-  if (po.coarse_blur_mm > 0.0 && !free_poses.empty()) {
+  if (coarse) {
     const double t_stage = elapsed();
     const long before = evaluations;
     ParamVector found;
     const PlateSurface blurred = PlateSurface::Blurred(po.coarse_blur_mm);
     // LM's coarse-stage loss: Huber at 3 robust sigma of the residuals at the start.
-    std::vector<double> e0 = PlateResiduals(obs, best, options.plate, blurred, threads);
-    for (double& x : e0) x = std::abs(x);
-    std::nth_element(e0.begin(), e0.begin() + e0.size() / 2, e0.end());
-    const double huber = std::max(options.lm.huber_min_scale_mm,
-                                  options.lm.huber_auto_factor * 1.4826 * e0[e0.size() / 2]);
+    const double huber =
+        std::max(options.lm.huber_min_scale_mm,
+                 options.lm.huber_auto_factor *
+                     RobustSigma(PlateResiduals(obs, best, options.plate, blurred, threads)));
     const PowellResult local = local_search(best, free_poses, blurred, huber, 0, &found);
     sweeps_total += local.sweeps;
     best = found;
