@@ -14,3 +14,7 @@ if(LPCAL_SANITIZE)
   target_compile_definitions(lpcal_options INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   target_link_options(lpcal_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(LPCAL_FUZZ)
+  # Coverage feedback for libFuzzer in all of our code; the fuzz targets link libFuzzer itself.
+  target_compile_options(lpcal_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

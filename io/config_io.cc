@@ -262,18 +262,73 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
 
 }  // namespace
 
+ojson ParseJsonText(std::istream& in, const std::string& name) {
+  // The parser callback sees every object's keys: a key given twice would otherwise be
+  // resolved silently (nlohmann keeps one), so it is an error naming the object.
+  struct Frame {
+    bool object;
+    std::string place;  // the dotted path of this value
+    std::string key;    // the key being read (objects)
+    size_t index = 0;   // the element count (arrays)
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> stack;
+  auto child_place = [&stack]() -> std::string {
+    if (stack.empty()) return "";
+    const Frame& top = stack.back();
+    if (!top.object) return top.place + "[" + std::to_string(top.index) + "]";
+    return top.place.empty() ? top.key : top.place + "." + top.key;
+  };
+  auto count_value = [&stack]() {
+    if (!stack.empty() && !stack.back().object) ++stack.back().index;
+  };
+  const ojson::parser_callback_t callback = [&](int /*depth*/, ojson::parse_event_t event,
+                                                ojson& parsed) {
+    switch (event) {
+      case ojson::parse_event_t::object_start:
+      case ojson::parse_event_t::array_start: {
+        Frame f{event == ojson::parse_event_t::object_start, child_place(), "", 0, {}};
+        stack.push_back(std::move(f));
+        break;
+      }
+      case ojson::parse_event_t::key: {
+        const std::string k = parsed.get<std::string>();
+        Frame& top = stack.back();
+        if (!top.keys.insert(k).second) {
+          throw InputError(name, top.place, "key \"" + k + "\" appears twice");
+        }
+        top.key = k;
+        break;
+      }
+      case ojson::parse_event_t::object_end:
+      case ojson::parse_event_t::array_end:
+        stack.pop_back();
+        count_value();
+        break;
+      case ojson::parse_event_t::value:
+        count_value();
+        break;
+    }
+    return true;
+  };
+  try {
+    return ojson::parse(in, callback);
+  } catch (const ojson::exception& e) {
+    // parse_error (syntax) and out_of_range (a number beyond a double, e.g. 1e999).
+    throw InputError(name, "", "not valid JSON: " + JsonErrorText(e));
+  }
+}
+
+ojson ParseJsonText(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  return ParseJsonText(in, name);
+}
+
 ojson ReadJsonFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");
-  try {
-    return ojson::parse(in);
-  } catch (const ojson::parse_error& e) {
-    std::string what = e.what();
-    const size_t p = what.find("parse error");
-    if (p != std::string::npos) what = what.substr(p);
-    throw InputError(path, "", "not valid JSON: " + what);
-  }
+  return ParseJsonText(in, path);
 }
 
 CalibrationOptions ParseConfig(const ojson& j, const std::string& name, bool require_free) {
@@ -304,7 +359,12 @@ CalibrationOptions ParseConfig(const ojson& j, const std::string& name, bool req
                          (format == "lpcal-scans/1" ? " (this is a scans file)" : ""));
   }
   const std::string error = o.Check(require_free);
-  if (!error.empty()) r.Fail("", "the configuration cannot be used: " + error);
+  if (!error.empty()) {
+    // Check() lists every problem, each ended by "; ".
+    std::string list = error;
+    while (!list.empty() && (list.back() == ' ' || list.back() == ';')) list.pop_back();
+    r.Fail("", "the configuration cannot be used: " + list);
+  }
   return o;
 }
 

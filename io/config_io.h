@@ -3,6 +3,7 @@
 #ifndef LPCAL_IO_CONFIG_IO_H_
 #define LPCAL_IO_CONFIG_IO_H_
 
+#include <istream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -28,8 +29,12 @@ ParamVector ParseParameterValues(const nlohmann::ordered_json& j, const std::str
 // The full configuration, defaults included.
 nlohmann::ordered_json ConfigToJson(const CalibrationOptions& options);
 
-// Reads a whole JSON file (throws InputError naming the file and the parse error).
+// Reads a whole JSON file (throws InputError naming the file and the parse error, or a key
+// that appears twice in one object).
 nlohmann::ordered_json ReadJsonFile(const std::string& path);
+// The same on text; `name` is used in messages only.
+nlohmann::ordered_json ParseJsonText(const std::string& text, const std::string& name);
+nlohmann::ordered_json ParseJsonText(std::istream& in, const std::string& name);
 
 }  // namespace lpcal
 

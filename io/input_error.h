@@ -26,6 +26,18 @@ class InputError : public std::runtime_error {
   std::string file_, place_, what_;
 };
 
+// nlohmann::json's exception text without its "[json.exception.parse_error.101] " tag:
+// "parse error at line 1, column 5: ..." or "number overflow parsing '1e999'".
+template <typename JsonException>
+std::string JsonErrorText(const JsonException& e) {
+  std::string what = e.what();
+  const size_t tag_end = what.rfind("] ", 40);
+  if (what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos)
+    what = what.substr(tag_end + 2);
+  if (e.id == 406) what += " (numbers must fit a double)";
+  return what;
+}
+
 }  // namespace lpcal
 
 #endif  // LPCAL_IO_INPUT_ERROR_H_

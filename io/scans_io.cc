@@ -1,5 +1,6 @@
 #include "io/scans_io.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -149,10 +150,8 @@ class ScansSax : public nlohmann::json_sax<json> {
   bool parse_error(std::size_t position, const std::string& last_token,
                    const nlohmann::detail::exception& ex) override {
     if (!error) {
-      std::string what = ex.what();
-      // nlohmann's text: "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
-      const size_t p = what.find("parse error");
-      if (p != std::string::npos) what = what.substr(p);
+      std::string what = JsonErrorText(ex);
+      if (ex.id == 406) what += " at byte " + std::to_string(position);  // no line given
       if (last_token.empty() || position == 0) what = "empty or truncated file: " + what;
       error = std::make_unique<InputError>(name_, "", "not valid JSON: " + what);
     }
@@ -326,6 +325,34 @@ std::string ScanPlace(size_t index, const ScanBuild& s) {
   return p;
 }
 
+// Unit mistakes seen over the whole file: a robot flange that never leaves a 5 mm cube round
+// the base origin is in metres, and orientations that never exceed 2*pi are in radians.
+// (One pose alone would be ambiguous; every pose of the file together is not: scanning the
+// plate takes the flange hundreds of millimetres from the base and, in this convention, tilts
+// of tens of degrees.)
+void CheckPoseUnits(const ScanSet& scans, const std::string& name) {
+  constexpr double kTwoPi = 6.283185307179586;
+  double max_position = 0.0, max_angle = 0.0;
+  for (const Scan& scan : scans.scans) {
+    for (const Pose6& p : scan.poses) {
+      for (int j = 0; j < 3; ++j) max_position = std::max(max_position, std::abs(p[j]));
+      for (int j = 3; j < 6; ++j) max_angle = std::max(max_angle, std::abs(p[j]));
+    }
+  }
+  if (max_position < 5.0) {
+    std::ostringstream w;
+    w << "every robot position lies within +-5 mm of the base origin (largest |x|, |y|, |z| = "
+      << max_position << "): are they in metres? positions must be in millimetres (x 1000)";
+    throw InputError(name, "scans[*].poses", w.str());
+  }
+  if (max_angle > 0.2 && max_angle <= kTwoPi + 1e-9) {
+    std::ostringstream w;
+    w << "every robot angle lies within +-2 pi (largest |rx|, |ry|, |rz| = " << max_angle
+      << "): are they in radians? angles must be in degrees (x 57.29578)";
+    throw InputError(name, "scans[*].poses", w.str());
+  }
+}
+
 ScanSet Finish(ScansSax& sax, const std::string& name) {
   if (sax.error) throw *sax.error;
   if (!sax.has_format) throw InputError(name, "format", "missing (expected \"lpcal-scans/1\")");
@@ -419,6 +446,7 @@ ScanSet Finish(ScansSax& sax, const std::string& name) {
     b = ScanBuild();
     out.scans.push_back(std::move(scan));
   }
+  CheckPoseUnits(out, name);
   return out;
 }
 

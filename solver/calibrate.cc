@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "solver/data_checks.h"
 #include "solver/deviation.h"
 #include "solver/powell_calibration.h"
 #include "solver/profile_cost.h"
@@ -272,13 +273,43 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   result.profiles_used = obs.profiles.size();
   int free_count = 0;
   for (bool b : options.optimize) free_count += b ? 1 : 0;
-  if (obs.NumPoints() <= static_cast<size_t>(free_count)) {
-    result.warnings.push_back("only " + std::to_string(obs.NumPoints()) +
-                              " points are left after clipping and reduction, not enough for " +
-                              std::to_string(free_count) + " free parameters");
+  // Data that cannot calibrate end here, with the reason and a not-converged result.
+  auto refuse = [&](const std::string& why) {
+    result.warnings.push_back(why);
     result.dev_mm = result.dev_initial_mm = std::nan("");
     result.seconds_total = SecondsSince(t0);
     return result;
+  };
+  if (obs.NumPoints() <= static_cast<size_t>(free_count)) {
+    return refuse("only " + std::to_string(obs.NumPoints()) +
+                  " points are left after clipping and reduction, not enough for " +
+                  std::to_string(free_count) + " free parameters");
+  }
+  bool hand_eye_free = false;
+  for (int i = kHandEyeOffset; i < kHandEyeOffset + 6; ++i) hand_eye_free |= free[i];
+  const double spread = OrientationSpreadDeg(scans);
+  if (hand_eye_free && spread < kMinOrientationSpreadDeg) {
+    std::ostringstream w;
+    w << "all " << scans.scans.size() << " scans share one robot orientation (they differ by "
+      << spread << " deg at most): the hand-eye pose cannot be separated from the plate's "
+      << "pose; scan from several orientations (the paper tilts by +-10 deg about X and +-5 "
+         "deg about Y), or fix the hand-eye parameters";
+    return refuse(w.str());
+  }
+  const Coverage coverage = PlateCoverage(obs, options.values, options.plate, options.lm.threads);
+  if (coverage.on_plate == 0) {
+    return refuse("no point lands on the plate at the initial values (0 of " +
+                  std::to_string(coverage.total) +
+                  " within its footprint): the initial plate pose (X_BR ... RZ_BR) or hand-eye "
+                  "pose is far off, or the robot poses are not base_from_flange in "
+                  "xyz_fixed_deg");
+  }
+  if (coverage.Fraction() < 0.2) {
+    std::ostringstream w;
+    w << "only " << 100.0 * coverage.Fraction()
+      << " % of the points land on the plate at the initial values: check the initial plate "
+         "pose (X_BR ... RZ_BR) and hand-eye pose if the fit does not converge";
+    result.warnings.push_back(w.str());
   }
 
   const DevSummary dev0 = ExactDev(obs, options.values, options);

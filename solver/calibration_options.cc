@@ -27,6 +27,34 @@ std::string CalibrationOptions::Check(bool require_free) const {
     err << "alpha must lie in (0, 90) deg (is " << values[kAlpha] << "); ";
   }
   if (!(values[kDU] > 0.0) || !(values[kDV] > 0.0)) err << "dU and dV must be > 0 mm; ";
+  // Unit mistakes, each with its hint: values no profilometer or robot cell can have.
+  if (values[kF] > 0.0 && values[kF] < 0.5) {
+    err << "f = " << values[kF] << " mm is below any lens's focal length: is it in metres? f is "
+        << "in millimetres (x 1000); ";
+  }
+  if (values[kL] > 0.0 && values[kL] < 0.5) {
+    err << "L = " << values[kL] << " mm is below any profilometer's lens-to-laser distance: "
+        << "is it in metres? L is in millimetres (x 1000); ";
+  }
+  if (values[kAlpha] > 0.0 && values[kAlpha] < 2.0) {
+    err << "alpha = " << values[kAlpha] << " deg is below any triangulation angle: is it in "
+        << "radians? alpha is in degrees (x 57.29578); ";
+  }
+  if (values[kDU] > 0.1 || values[kDV] > 0.1) {
+    err << "dU, dV = " << values[kDU] << ", " << values[kDV] << " mm is larger than any camera "
+        << "pixel: are they in micrometres? the pixel pitch is in millimetres (/ 1000); ";
+  }
+  for (int i = 0; i < kNumParams; ++i) {
+    const std::string unit = ParamTable()[i].unit;
+    if (unit == "deg" && std::abs(values[i]) > 360.0) {
+      err << "parameter " << ParamName(i) << " = " << values[i]
+          << " deg is beyond +-360: angles are in degrees; ";
+    }
+    if (unit == "mm" && std::abs(values[i]) > 1e4) {
+      err << "parameter " << ParamName(i) << " = " << values[i]
+          << " mm is beyond 10 m: lengths are in millimetres; ";
+    }
+  }
   bool any_free = false;
   for (bool b : optimize) any_free = any_free || b;
   if (require_free && !any_free) err << "no parameter is marked optimize: nothing to calibrate; ";

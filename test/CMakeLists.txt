@@ -25,6 +25,13 @@ add_test(NAME find_package_consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
 
+# The on-disk defect corpus: each file with its expected message (test/defects/expected.tsv).
+add_test(NAME defects_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/defects_test.sh $<TARGET_FILE:lpcal>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/defects
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/valid.scans.json
+                 ${PROJECT_SOURCE_DIR}/examples/paper/config.json)
+
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lpcal>)
 
 if(LPCAL_BUILD_BENCHMARKS)

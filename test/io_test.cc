@@ -24,7 +24,7 @@ ScanSet SmallScans() {
   for (int k = 0; k < 2; ++k) {
     Scan scan;
     scan.id = "scan" + std::to_string(k);
-    scan.poses = {{1.5, 2.25, -3.125, 10.0, -20.5, 179.9}, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}};
+    scan.poses = {{501.5, 2.25, -3.125, 10.0, -20.5, 179.9}, {0.1, 0.2, 300.3, 0.4, 0.5, 0.6}};
     scan.v = {1.25, std::nan(""), 3.5, 4.0, 0.0, 9.123456, std::nan(""), 2.0};
     s.scans.push_back(scan);
   }
@@ -60,7 +60,7 @@ TEST(ScansIoTest, RoundTrip) {
 TEST(ScansIoTest, OptionalFieldsAndExtraKeys) {
   const ScanSet s = ParseScans(R"({"format": "lpcal-scans/1", "image": {"width": 2},
       "acquired_by": {"software": "x", "list": [1, 2]},
-      "scans": [{"poses": [[0,0,0,0,0,0]], "profiles": [[1.5, null]], "note": "extra"}]})",
+      "scans": [{"poses": [[500,0,300,0,0,0]], "profiles": [[1.5, null]], "note": "extra"}]})",
                                "mem");
   EXPECT_EQ(s.scans[0].id, "0");  // default id: the index
   EXPECT_EQ(s.height, 0);

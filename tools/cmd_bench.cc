@@ -186,6 +186,7 @@ int RunBench(int argc, char** argv) {
   const bool has_truth = args.Has("truth");
   if (has_truth) truth = ReadParameterValues(args.Get("truth"));
   const ScanSet scans = ReadScans(scans_path);
+  CheckCalibrationInputs(scans, options, scans_path, config_path);
   const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (single) return RunSingle(scans, options, read_s, PeakRssMiB());
 

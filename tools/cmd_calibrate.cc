@@ -44,6 +44,7 @@ int RunCalibrate(int argc, char** argv) {
   const bool has_truth = args.Has("truth");
   if (has_truth) truth = ReadParameterValues(args.Get("truth"));
   const ScanSet scans = ReadScans(scans_path);
+  CheckCalibrationInputs(scans, options, scans_path, config_path);
   const Provenance prov{scans_path, config_path, CommandLine("calibrate", argc, argv),
                         Sha256OfFile(scans_path), Sha256OfFile(config_path)};
   std::fprintf(stderr, "%zu scans, %zu profiles, %zu points\n", scans.scans.size(),

@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "io/config_io.h"
 #include "io/result_io.h"
@@ -51,6 +53,11 @@ int RunSimulate(int argc, char** argv) {
   const std::string error = o.Check();
   if (!error.empty()) throw UsageError(error);
   const std::string dir = args.Get("out-dir");
+  if (args.Has("out-dir")) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw UsageError("cannot create the folder " + dir + " (" + ec.message() + ")");
+  }
   const std::string scans_path = args.Has("scans") ? args.Get("scans") : dir + "/scans.json";
   const std::string truth_path = args.Has("truth") ? args.Get("truth") : dir + "/truth.json";
   const std::string config_path = args.Has("config") ? args.Get("config") : dir + "/config.json";

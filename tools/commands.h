@@ -29,6 +29,11 @@ void PrintProgress(const IterationRecord& r);
 // "16x8" -> dN 16, dM 8 (throws UsageError).
 ReductionOptions ParseReduction(const std::string& text);
 
+// Scans and options that cannot calibrate (solver/data_checks.h), as an InputError naming the
+// scans file or, for a parameter, the configuration file.
+void CheckCalibrationInputs(const ScanSet& scans, const CalibrationOptions& options,
+                            const std::string& scans_path, const std::string& config_path);
+
 // Refuses to overwrite an input (throws UsageError).
 void RefuseOverwrite(const std::string& out, const std::string& input);
 

@@ -4,7 +4,9 @@
 #include <cstdio>
 
 #include "io/atomic_file.h"
+#include "io/input_error.h"
 #include "io/result_io.h"
+#include "solver/data_checks.h"
 #include "tools/args.h"
 #include "tools/commands.h"
 
@@ -58,6 +60,15 @@ ReductionOptions ParseReduction(const std::string& text) {
     throw UsageError("--reduction must look like 16x8 (dN x dM, both >= 1), got '" + text + "'");
   }
   return {n, m};
+}
+
+void CheckCalibrationInputs(const ScanSet& scans, const CalibrationOptions& options,
+                            const std::string& scans_path, const std::string& config_path) {
+  const std::vector<DataProblem> problems = CalibrationDataErrors(scans, options);
+  if (problems.empty()) return;
+  const DataProblem& p = problems.front();
+  const bool in_config = p.place.rfind("parameters", 0) == 0;
+  throw InputError(in_config ? config_path : scans_path, p.place, p.what);
 }
 
 void RefuseOverwrite(const std::string& out, const std::string& input) {

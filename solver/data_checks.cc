@@ -1,0 +1,80 @@
+#include "solver/data_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "model/pose.h"
+#include "model/transform_chain.h"
+
+namespace lpcal {
+
+std::vector<DataProblem> CalibrationDataErrors(const ScanSet& scans,
+                                               const CalibrationOptions& options) {
+  std::vector<DataProblem> out;
+  if (scans.scans.size() < 2) {
+    out.push_back({"scans", "holds " + std::to_string(scans.scans.size()) +
+                                " scan: a calibration needs scans of the plate from several robot "
+                                "orientations (the paper uses 15)"});
+  }
+  const double cu = options.values[kCU], cv = options.values[kCV];
+  if (cu < 0.0 || cu > scans.width - 1) {
+    std::ostringstream w;
+    w << "cU = " << cu << " px lies outside the image columns [0, " << scans.width - 1 << "]";
+    out.push_back({"parameters.cU", w.str()});
+  }
+  if (scans.height > 0 && (cv < 0.0 || cv > scans.height - 1)) {
+    std::ostringstream w;
+    w << "cV = " << cv << " px lies outside the image rows [0, " << scans.height - 1 << "]";
+    out.push_back({"parameters.cV", w.str()});
+  }
+  return out;
+}
+
+double OrientationSpreadDeg(const ScanSet& scans) {
+  const Pose6* first = nullptr;
+  Rigid3<double> r0{};
+  double spread = 0.0;
+  for (const Scan& scan : scans.scans) {
+    for (const Pose6& p : scan.poses) {
+      const Rigid3<double> r = RigidFromPose(p.data());
+      if (!first) {
+        first = &p;
+        r0 = r;
+        continue;
+      }
+      // trace(R_0^T R) = 1 + 2 cos(angle).
+      double trace = 0.0;
+      for (int i = 0; i < 9; ++i) trace += r0.R[i] * r.R[i];
+      const double c = std::clamp(0.5 * (trace - 1.0), -1.0, 1.0);
+      spread = std::max(spread, std::acos(c) / kDegToRad);
+    }
+  }
+  return spread;
+}
+
+Coverage PlateCoverage(const Observations& obs, const ParamVector& params,
+                       const PlateGeometry& plate, int threads) {
+  const double* intr = params.data() + kIntrinsicOffset;
+  const double* he = params.data() + kHandEyeOffset;
+  const double* pl = params.data() + kPlateOffset;
+  std::vector<size_t> on(obs.profiles.size(), 0);
+  ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j) {
+      const ProfileObservation& po = obs.profiles[j];
+      const Rigid3<double> plate_from_sensor = PlateFromSensor(he, pl, po.base_from_flange);
+      for (uint32_t i = po.begin; i < po.end; ++i) {
+        double p[3];
+        SensorPointFromPixel<double>(intr, obs.u[i], obs.v[i], p);
+        Apply(plate_from_sensor, p, p);
+        if (std::isfinite(p[0]) && plate.Contains(p[0], p[1])) ++on[j];
+      }
+    }
+  });
+  Coverage c;
+  c.total = obs.NumPoints();
+  for (size_t n : on) c.on_plate += n;
+  return c;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,53 @@
+// Checks of scans against what a calibration needs, made before any solve.
+//
+// Errors (the data cannot calibrate; the tool reports them as input errors, exit 2):
+//   - fewer than two scans: the hand-eye needs scans from several robot orientations;
+//   - a principal point (cU, cV) outside the image.
+// Measures that Calibrate() turns into a refusal with a not-converged result (exit 1):
+//   - OrientationSpreadDeg: the largest rotation between any profile's flange orientation
+//     and the first profile's, angle(R_0^T R_k). Below kMinOrientationSpreadDeg every scan
+//     shares one orientation: with rotations R_k = R_0, point_in_plate =
+//     plate_from_base (R_0 (R_SZ p + t_SZ) + t_k), in which R_0 t_SZ and the plate's
+//     translation enter only as their sum, so the hand-eye translation is unobservable (and
+//     the hand-eye rotation only as one product with the plate's).
+//   - PlateCoverage: the fraction of points that land within the plate's footprint
+//     (|x_R| <= length/2, |y_R| <= width/2) at given parameters; zero at the initial values
+//     means the initial plate or hand-eye pose is far off (or the poses are in another
+//     convention), and the fit has nothing to pull on.
+#ifndef LPCAL_SOLVER_DATA_CHECKS_H_
+#define LPCAL_SOLVER_DATA_CHECKS_H_
+
+#include <string>
+#include <vector>
+
+#include "model/parameters.h"
+#include "model/plate.h"
+#include "model/scan_set.h"
+#include "solver/calibration_options.h"
+#include "solver/observations.h"
+
+namespace lpcal {
+
+constexpr double kMinOrientationSpreadDeg = 1.0;
+
+struct DataProblem {
+  std::string place;  // e.g. "scans", "parameters.cU"
+  std::string what;
+};
+
+// The errors listed above (empty: none).
+std::vector<DataProblem> CalibrationDataErrors(const ScanSet& scans,
+                                               const CalibrationOptions& options);
+
+double OrientationSpreadDeg(const ScanSet& scans);
+
+struct Coverage {
+  size_t on_plate = 0, total = 0;
+  double Fraction() const { return total ? static_cast<double>(on_plate) / total : 0.0; }
+};
+Coverage PlateCoverage(const Observations& obs, const ParamVector& params,
+                       const PlateGeometry& plate, int threads);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_DATA_CHECKS_H_

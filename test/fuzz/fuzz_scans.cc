@@ -1,0 +1,47 @@
+// libFuzzer target for the lpcal-scans/1 reader (io/scans_io.h).
+//
+// Property: any byte string either parses into a ScanSet or throws InputError; nothing else
+// (no crash, no other exception, no sanitizer report). A set that parses is written back and
+// read again, and must come back identical (the writer's output is always readable).
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "io/input_error.h"
+#include "io/scans_io.h"
+
+namespace {
+
+bool SameValue(double a, double b) { return a == b || (a != a && b != b); }  // NaN = no point
+
+bool Same(const lpcal::ScanSet& a, const lpcal::ScanSet& b) {
+  if (a.width != b.width || a.height != b.height || a.scans.size() != b.scans.size()) return false;
+  for (size_t k = 0; k < a.scans.size(); ++k) {
+    const lpcal::Scan& s = a.scans[k];
+    const lpcal::Scan& t = b.scans[k];
+    if (s.id != t.id || s.poses != t.poses || s.v.size() != t.v.size()) return false;
+    for (size_t i = 0; i < s.v.size(); ++i) {
+      if (!SameValue(s.v[i], t.v[i])) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  lpcal::ScanSet scans;
+  try {
+    scans = lpcal::ParseScans(text, "fuzz.json");
+  } catch (const lpcal::InputError&) {
+    return 0;  // a clear message: the expected outcome for almost every input
+  }
+  std::ostringstream out;
+  lpcal::WriteScans(scans, out);
+  const lpcal::ScanSet again = lpcal::ParseScans(out.str(), "rewritten.json");
+  if (!Same(scans, again)) std::abort();  // the writer lost or changed something
+  return 0;
+}
