@@ -258,6 +258,21 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     }
     s.Finish();
   }
+  if (j.contains("uncertainty")) {
+    Section s(r, j["uncertainty"], "uncertainty");
+    UncertaintyOptions& u = o->uncertainty;
+    s.ReadBool("enabled", &u.enabled);
+    s.ReadString("estimate", &u.estimate);
+    s.ReadNumber("u_robot_mm", &u.u_robot_mm);
+    s.ReadNumber("u_robot_deg", &u.u_robot_deg);
+    s.ReadNumber("u_jitter_mm", &u.u_jitter_mm);
+    s.ReadNumber("svd_threshold", &u.svd_threshold);
+    s.ReadNumber("weak_threshold", &u.weak_threshold);
+    s.ReadNumber("correlation_threshold", &u.correlation_threshold);
+    s.ReadNumber("u_u_px", &u.u_u_px);
+    s.ReadNumber("u_v_px", &u.u_v_px);
+    s.Finish();
+  }
 }
 
 }  // namespace
@@ -341,7 +356,7 @@ CalibrationOptions ParseConfig(const ojson& j, const std::string& name, bool req
   if (format == kConfigFormat) {
     r.KnownKeys(j, "",
                 {"format", "parameters", "plate", "gate", "clipping", "reduction", "solver",
-                 "dev_max_mm", "comment", "description"});
+                 "uncertainty", "dev_max_mm", "comment", "description"});
     ParseSections(r, j, &o);
     if (j.contains("parameters")) ParseParameters(r, j["parameters"], false, &o);
   } else if (format == kResultFormat) {
@@ -438,6 +453,17 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                    {"sweep_tolerance", o.powell.search.sweep_tolerance},
                    {"max_sweeps", o.powell.search.max_sweeps},
                    {"max_evaluations", o.powell.search.max_evaluations}}}};
+  const UncertaintyOptions& u = o.uncertainty;
+  j["uncertainty"] = {{"enabled", u.enabled},
+                      {"estimate", u.estimate},
+                      {"u_robot_mm", u.u_robot_mm},
+                      {"u_robot_deg", u.u_robot_deg},
+                      {"u_jitter_mm", u.u_jitter_mm},
+                      {"svd_threshold", u.svd_threshold},
+                      {"weak_threshold", u.weak_threshold},
+                      {"correlation_threshold", u.correlation_threshold},
+                      {"u_u_px", u.u_u_px},
+                      {"u_v_px", u.u_v_px}};
   return j;
 }
 

@@ -26,15 +26,119 @@ namespace {
 // The contract's parameters object: every parameter's value, std (not estimated yet),
 // optimized flag and unit, plus its initial value when given.
 ojson ParametersJson(const ParamVector& values, const ParamFlags& optimized,
-                     const ParamVector* initial) {
+                     const ParamVector* initial, const CovarianceEstimate* covariance = nullptr) {
   ojson params = ojson::object();
   for (int i = 0; i < kNumParams; ++i) {
-    ojson p = {{"value", values[i]}, {"std", nullptr}, {"optimized", optimized[i]}};
+    const double std = covariance ? covariance->Std(i) : std::nan("");
+    ojson p = {{"value", values[i]}, {"std", NumberOrNull(std)}, {"optimized", optimized[i]}};
     if (initial) p["initial"] = (*initial)[i];
     p["unit"] = ParamTable()[i].unit;
     params[ParamName(i)] = p;
   }
   return params;
+}
+
+ojson Matrix(const Eigen::MatrixXd& m) {
+  ojson rows = ojson::array();
+  for (int a = 0; a < m.rows(); ++a) {
+    ojson row = ojson::array();
+    for (int b = 0; b < m.cols(); ++b) row.push_back(NumberOrNull(m(a, b)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// docs/formats.md, "uncertainty".
+ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
+  const CovarianceEstimate& c = r.covariance;
+  ojson j;
+  j["computed"] = c.computed;
+  if (!c.computed) return j;
+  ojson names = ojson::array();
+  for (int i : c.params) names.push_back(ParamName(i));
+  ojson std_ind = ojson::object(), std_rob = ojson::object();
+  for (size_t a = 0; a < c.params.size(); ++a) {
+    std_ind[ParamName(c.params[a])] = std::sqrt(std::max(0.0, c.independent(a, a)));
+    std_rob[ParamName(c.params[a])] = std::sqrt(std::max(0.0, c.robot(a, a)));
+  }
+  j["std_is"] = c.estimate;
+  j["u_robot_mm"] = o.u_robot_mm;
+  j["u_robot_deg"] = o.u_robot_deg;
+  j["u_jitter_mm"] = o.u_jitter_mm;
+  j["points"] = c.points;
+  j["rank"] = c.rank;
+  j["svd_threshold"] = o.svd_threshold;
+  j["residual_std_mm"] = std::sqrt(c.s2_mm2);
+  j["detection_std_mm"] = std::sqrt(c.sigma2_mm2);
+  j["parameters"] = names;
+  j["std_independent"] = std_ind;
+  j["std_robot"] = std_rob;
+  j["covariance"] = Matrix(c.Chosen());
+  j["correlation"] = Matrix(c.Correlation());
+  ojson sv = ojson::array();
+  for (int k = 0; k < c.singular_values.size(); ++k) sv.push_back(c.singular_values[k]);
+  j["singular_values_weighted"] = sv;
+  ojson nsv = ojson::array();
+  for (int k = 0; k < c.normalized_singular_values.size(); ++k)
+    nsv.push_back(c.normalized_singular_values[k]);
+  j["singular_values_normalized"] = nsv;
+  const Identifiability& id = r.identifiability;
+  ojson weak = ojson::array();
+  for (const WeakDirection& d : id.weak) {
+    ojson comps = ojson::object();
+    for (const auto& [param, v] : d.components) comps[ParamName(param)] = v;
+    weak.push_back(
+        {{"relative_singular_value", d.relative},
+         {"null", d.null},
+         {"parameters", comps},
+         {"fix", d.recommend_fix >= 0 ? ojson(ParamName(d.recommend_fix)) : ojson(nullptr)}});
+  }
+  ojson pairs = ojson::array();
+  for (const CorrelatedPair& p : id.correlated) {
+    pairs.push_back({{"a", ParamName(p.a)}, {"b", ParamName(p.b)}, {"rho", p.rho}});
+  }
+  ojson fix = ojson::array();
+  for (int i : id.recommend_fix) fix.push_back(ParamName(i));
+  j["identifiability"] = {{"weak_directions", weak},
+                          {"correlated_pairs", pairs},
+                          {"correlation_threshold", o.correlation_threshold},
+                          {"recommend_fix", fix}};
+  return j;
+}
+
+// docs/formats.md, "gum_budget".
+ojson GumJson(const GumBudget& g) {
+  ojson j;
+  j["computed"] = g.computed;
+  if (!g.computed) return j;
+  auto axes = [](const std::array<double, 4>& a) {
+    return ojson{{"X", a[0]}, {"Y", a[1]}, {"Z", a[2]}, {"euclidean", a[3]}};
+  };
+  j["reference"] = {{"scan_index", g.scan},
+                    {"profile", g.profile},
+                    {"u_px", g.u_px},
+                    {"v_px", g.v_px},
+                    {"point_in_plate_mm", g.point_mm}};
+  j["u_u_px"] = g.u_u_px;
+  j["u_v_px"] = g.u_v_px;
+  j["u_v_from_data"] = g.u_v_from_data;
+  j["u_v_points"] = g.u_v_points;
+  j["u_robot_mm"] = g.u_robot_mm;
+  j["u_robot_deg"] = g.u_robot_deg;
+  j["u_jitter_mm"] = g.u_jitter_mm;
+  j["covariance_estimate"] = g.covariance_estimate;
+  ojson sens = ojson::object();
+  for (int i = 0; i < kNumParams; ++i) {
+    sens[ParamName(i)] = {g.c_param[0][i], g.c_param[1][i], g.c_param[2][i]};
+  }
+  sens["u"] = g.c_u;
+  sens["v"] = g.c_v;
+  j["sensitivity_mm_per_unit"] = sens;
+  j["budget_mm"] = {{"detection", axes(g.detection)},
+                    {"robot", axes(g.robot)},
+                    {"transformation", axes(g.transformation)},
+                    {"combined", axes(g.combined)}};
+  return j;
 }
 
 }  // namespace
@@ -55,7 +159,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
   j["status"] = {{"converged", r.converged}, {"warnings", r.warnings}};
   j["dev_mm"] = NumberOrNull(r.dev_mm);
   j["dev_initial_mm"] = NumberOrNull(r.dev_initial_mm);
-  j["parameters"] = ParametersJson(r.values, r.optimized, &r.initial);
+  j["parameters"] = ParametersJson(r.values, r.optimized, &r.initial, &r.covariance);
   j["points"] = {{"in_data", r.points_in_data},        {"used", r.points_used},
                  {"accepted", r.points_accepted},      {"rejected", r.points_rejected},
                  {"gate_mm", NumberOrNull(r.gate_mm)}, {"profiles_used", r.profiles_used}};
@@ -90,6 +194,8 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                        {"evaluations", h.evaluations}});
   }
   j["history"] = history;
+  j["uncertainty"] = UncertaintyJson(r, options.uncertainty);
+  j["gum_budget"] = GumJson(r.gum);
   j["configuration"] = ConfigToJson(options);
   j["provenance"] = {
       {"lpcal_version", LpcalVersion()},  {"git_revision", LpcalGitRevision()},
@@ -106,11 +212,9 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                            {"linear_solver_s", s.seconds_linear_solver},
                            {"minimizer_s", s.seconds_minimizer}});
   }
-  j["timing"] = {{"setup_s", r.seconds_setup},
-                 {"stages", stage_times},
-                 {"solve_s", r.seconds_solve},
-                 {"total_s", r.seconds_total},
-                 {"iteration_end_s", per_iteration}};
+  j["timing"] = {{"setup_s", r.seconds_setup}, {"stages", stage_times},
+                 {"solve_s", r.seconds_solve}, {"uncertainty_s", r.seconds_uncertainty},
+                 {"total_s", r.seconds_total}, {"iteration_end_s", per_iteration}};
   return j;
 }
 

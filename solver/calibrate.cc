@@ -356,6 +356,22 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     result.warnings.push_back(w.str());
   }
   result.converged = usable && final_converged && dev_ok && !result.cancelled;
+  if (options.uncertainty.enabled && usable && !result.cancelled && std::isfinite(dev.gate_mm)) {
+    // On the final stage's surface and gate (Powell's too: the smallest blend is the exact
+    // plate to within a few micrometres of height).
+    const Clock::time_point tu = Clock::now();
+    const PlateSurface surface(options.lm.blend_schedule_mm.back());
+    const InformationSums sums =
+        AccumulateInformation(obs, result.values, options.plate, surface, dev.gate_mm,
+                              options.uncertainty, options.lm.threads);
+    result.covariance =
+        CovarianceFromInformation(sums, options.optimize, options.weight, options.uncertainty);
+    for (const std::string& w : result.covariance.warnings) result.warnings.push_back(w);
+    result.identifiability = AnalyzeIdentifiability(result.covariance, options.uncertainty);
+    for (const std::string& w : result.identifiability.warnings) result.warnings.push_back(w);
+    result.gum = ComputeGumBudget(scans, obs, result.values, result.covariance, options);
+    result.seconds_uncertainty = SecondsSince(tu);
+  }
   result.seconds_total = SecondsSince(t0);
   return result;
 }

@@ -21,6 +21,9 @@
 #include "model/parameters.h"
 #include "model/scan_set.h"
 #include "solver/calibration_options.h"
+#include "solver/covariance.h"
+#include "solver/gum_budget.h"
+#include "solver/identifiability.h"
 #include "solver/observations.h"
 #include "solver/point_loss.h"
 
@@ -108,8 +111,14 @@ struct CalibrationResult {
   long jacobian_evaluations = 0;
   std::vector<StageRecord> stages;
   std::vector<IterationRecord> history;
+  // At the solution (options.uncertainty): the parameters' covariance and what the data
+  // cannot tell apart. Not computed when the fit was refused or interrupted.
+  CovarianceEstimate covariance;
+  Identifiability identifiability;
+  GumBudget gum;
   double seconds_setup = 0.0;
   double seconds_solve = 0.0;
+  double seconds_uncertainty = 0.0;
   double seconds_total = 0.0;
 };
 

@@ -14,6 +14,22 @@ CalibrationOptions::CalibrationOptions() {
   }
 }
 
+std::string UncertaintyOptions::Check() const {
+  std::ostringstream err;
+  if (estimate != "robot" && estimate != "independent")
+    err << "uncertainty.estimate must be \"robot\" or \"independent\" (is \"" << estimate
+        << "\"); ";
+  if (!(u_robot_mm >= 0.0) || !(u_robot_deg >= 0.0) || !(u_jitter_mm >= 0.0))
+    err << "uncertainty: u_robot_mm, u_robot_deg and u_jitter_mm must be >= 0; ";
+  if (!(svd_threshold > 0.0 && svd_threshold < weak_threshold && weak_threshold < 1.0))
+    err << "uncertainty: 0 < svd_threshold < weak_threshold < 1 is needed; ";
+  if (!(correlation_threshold > 0.0 && correlation_threshold < 1.0))
+    err << "uncertainty.correlation_threshold must lie in (0, 1); ";
+  if (!std::isfinite(u_u_px) || !std::isfinite(u_v_px))
+    err << "uncertainty: u_u_px and u_v_px must be finite; ";
+  return err.str();
+}
+
 std::string CalibrationOptions::Check(bool require_free) const {
   std::ostringstream err;
   for (int i = 0; i < kNumParams; ++i) {
@@ -71,6 +87,7 @@ std::string CalibrationOptions::Check(bool require_free) const {
     err << "solver.method must be \"lm\" or \"powell\" (is \"" << method << "\"); ";
   }
   err << powell.search.Check();
+  err << uncertainty.Check();
   if (powell.max_iterations < 1) err << "solver.powell.max_iterations must be >= 1; ";
   if (!(powell.dev_tolerance > 0.0)) err << "solver.powell.dev_tolerance must be > 0; ";
   if (!(powell.max_dz_mm > 0.0)) err << "solver.powell.max_dz_mm must be > 0; ";

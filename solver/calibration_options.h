@@ -122,6 +122,36 @@ struct PowellCalibrationOptions {
   int seed = 1;  // of the restarts' random numbers (eq. 16)
 };
 
+// What the uncertainty of a calibration is computed from (solver/covariance.h,
+// solver/identifiability.h, solver/gum_budget.h).
+struct UncertaintyOptions {
+  bool enabled = true;
+  // Which covariance the result's `std` is: "robot" (the robot's per-scan error counted, see
+  // solver/covariance.h) or "independent" (every point an independent measurement).
+  std::string estimate = "robot";
+  // The robot's stated accuracy, standard deviations per axis: a rigid error per scan
+  // (translation, and rotation about the sensor's origin in base axes) and a translation
+  // jitter per profile. Defaults: the paper's robot (MODEL-NOTES).
+  double u_robot_mm = 0.1;
+  double u_robot_deg = 0.01;
+  double u_jitter_mm = 0.02;
+  // Singular values of the Jacobian with unit columns (solver/covariance.h) below
+  // svd_threshold times the largest are treated as zero in the pseudo-inverse (their
+  // directions reported as unobservable); below weak_threshold times the largest a direction
+  // is reported as nearly unobservable. 5e-3, measured on the paper's set-up (simulated, 15
+  // scans): with every parameter free its three weakest directions are 0 (theta with the
+  // hand-eye rotation), 2e-6 (cV, Z_SZ, alpha) and 4e-3 (cU, X_SZ, Y_SZ), the next 1.2e-2;
+  // with the paper's fixed set the weakest is 1.7e-2.
+  double svd_threshold = 1e-8;
+  double weak_threshold = 5e-3;
+  double correlation_threshold = 0.95;  // |rho| above: reported as a correlated pair
+  // Detection uncertainties for the GUM budget (px); < 0: u_V from the data (section 5.4),
+  // u_U the paper's 0.58 px.
+  double u_u_px = 0.58;
+  double u_v_px = -1.0;
+  std::string Check() const;
+};
+
 struct CalibrationOptions {
   ParamVector values = DefaultParamValues();  // initial (or fixed) values
   ParamFlags optimize = DefaultOptimizeFlags();
@@ -135,6 +165,7 @@ struct CalibrationOptions {
   LmOptions lm;               // lm.threads is used by both methods
   PowellCalibrationOptions powell;
   double dev_max_mm = 0.11;  // the paper's DEV_max: above it, the service warning
+  UncertaintyOptions uncertainty;
 
   CalibrationOptions();
   // Empty if usable; else every problem, separated by "; ". `require_free`: at least one

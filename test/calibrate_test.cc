@@ -147,5 +147,59 @@ TEST(CalibrateTest, TooFewPointsIsAWarningNotACrash) {
   EXPECT_NE(r.warnings[0].find("points are left"), std::string::npos);
 }
 
+bool HasWarning(const CalibrationResult& r, const char* text) {
+  for (const std::string& w : r.warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Data that parse but cannot calibrate: a refusal with its reason, never a good-looking result.
+TEST(CalibrateTest, OneOrientationIsRefused) {
+  SimulationOptions so = SmallSimulation("detection-only", 12);
+  std::vector<ScanPlanEntry> level;
+  for (const ScanPlanEntry& e : so.plan) {
+    if (e.rx_deg == 0.0 && e.ry_deg == 0.0) level.push_back(e);  // the three standoffs
+  }
+  ASSERT_EQ(level.size(), 3u);
+  so.plan = level;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(HasWarning(r, "share one robot orientation")) << r.warnings[0];
+  EXPECT_EQ(r.values, o.values);  // nothing was fitted
+  EXPECT_TRUE(std::isnan(r.dev_mm));
+  // With the hand-eye known (fixed) the same scans locate the plate: no refusal.
+  CalibrationOptions fixed = o;
+  for (int i = kHandEyeOffset; i < kHandEyeOffset + 6; ++i) fixed.optimize[i] = false;
+  fixed.lm.max_iterations_per_stage = 2;
+  fixed.lm.dev_every_iteration = false;
+  EXPECT_FALSE(HasWarning(lpcal::Calibrate(sim.scans, fixed), "share one robot orientation"));
+}
+
+TEST(CalibrateTest, ScansMissingThePlateAreRefused) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+  CalibrationOptions o;
+  o.values[kXBR] += 2000.0;  // the plate 2 m from where it is
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(HasWarning(r, "no point lands on the plate at the initial values"));
+  EXPECT_EQ(r.values, o.values);
+}
+
+// Initial values far beyond what the coarse stages can pull in (the hand-eye turned 90 deg
+// about Z): the fit ends, but not converged and with the service warning.
+TEST(CalibrateTest, FarOffStartEndsNotConverged) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+  CalibrationOptions o;
+  o.values[kRZSZ] += 90.0;
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(HasWarning(r, "above DEV_max") || HasWarning(r, "no point lands on the plate"))
+      << (r.warnings.empty() ? "" : r.warnings[0]);
+}
+
 }  // namespace
 }  // namespace lpcal

@@ -10,6 +10,7 @@
 #include "io/scans_io.h"
 #include "model/simulator.h"
 #include "solver/deviation.h"
+#include "solver/simulation_config.h"
 #include "tools/args.h"
 #include "tools/commands.h"
 
@@ -73,21 +74,11 @@ int RunSimulate(int argc, char** argv) {
                st.detected, st.columns, st.hidden, st.off_plate, st.off_image, st.ambiguous,
                st.outliers, st.dropouts);
 
-  // The configuration: Table A1 initial values, the paper's fixed parameters at the truth.
-  CalibrationOptions config;
-  for (int i = 0; i < kNumParams; ++i) {
-    if (!config.optimize[i]) config.values[i] = o.truth[i];
-  }
-  const Observations obs = BuildObservations(sim.scans, config.clip, config.reduction);
-  const DevSummary dev_truth = ExactDev(obs, o.truth, config);
-
-  // DEV_max is a cell's acceptance threshold (the paper's 0.11 mm for its robot). A simulated
-  // cell whose own noise floor (the DEV at the truth) is near or above it gets
-  // 1.2 x that floor, rounded up to 0.01 mm, so that the status says whether the fit reached
-  // the noise floor, not whether the simulated robot is better than the paper's.
-  config.dev_max_mm = std::max(config.dev_max_mm, std::ceil(120.0 * dev_truth.dev_mm) / 100.0);
-
-  nlohmann::ordered_json truth = ParametersResultJson(o.truth, config.optimize, dev_truth.dev_mm);
+  // The configuration: Table A1 initial values, the paper's fixed parameters at the truth,
+  // the simulated robot's accuracy, DEV_max from the noise floor (solver/simulation_config.h).
+  const SimulationConfig sc = ConfigForSimulation(o, sim.scans);
+  const CalibrationOptions& config = sc.options;
+  nlohmann::ordered_json truth = ParametersResultJson(o.truth, config.optimize, sc.dev_truth_mm);
   truth["simulation"] = {{"preset", args.Get("preset")},
                          {"seed", o.seed},
                          {"profiles_per_scan", o.profiles_per_scan},
@@ -117,7 +108,7 @@ int RunSimulate(int argc, char** argv) {
   std::fprintf(stderr,
                "DEV of the data at the true parameters: %.5f mm (config dev_max_mm %.2f)\n"
                "wrote %s, %s, %s\n",
-               dev_truth.dev_mm, config.dev_max_mm, scans_path.c_str(), truth_path.c_str(),
+               sc.dev_truth_mm, config.dev_max_mm, scans_path.c_str(), truth_path.c_str(),
                config_path.c_str());
   return 0;
 }

@@ -17,6 +17,7 @@ int RunSimulate(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
 int RunBench(int argc, char** argv);
+int RunMonteCarloCommand(int argc, char** argv);
 int RunInitConfig(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 

@@ -19,6 +19,7 @@ const char kUsage[] =
     "  calibrate    calibrate intrinsics, hand-eye and plate pose from scans\n"
     "  reconstruct  apply a calibration: every detected point into a PLY cloud\n"
     "  bench        Powell (the paper's method) against LM, Figure 10; --single: time one run\n"
+    "  montecarlo   check the reported uncertainty against many simulated calibrations\n"
     "  init-config  write a configuration with every default (the paper's Table A1)\n"
     "  compare      parameter differences between two calibrations (or against a truth)\n\n"
     "exit codes: 0 ok, 1 the calibration did not converge, 2 bad input or usage,\n"
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
     if (command == "calibrate") return lpcal::RunCalibrate(argc - 2, argv + 2);
     if (command == "reconstruct") return lpcal::RunReconstruct(argc - 2, argv + 2);
     if (command == "bench") return lpcal::RunBench(argc - 2, argv + 2);
+    if (command == "montecarlo") return lpcal::RunMonteCarloCommand(argc - 2, argv + 2);
     if (command == "init-config") return lpcal::RunInitConfig(argc - 2, argv + 2);
     if (command == "compare") return lpcal::RunCompare(argc - 2, argv + 2);
     std::fprintf(stderr, "lpcal: unknown command '%s'\n\n%s", command.c_str(), kUsage);

@@ -1,0 +1,221 @@
+#include "solver/covariance.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "model/transform_chain.h"
+#include "solver/point_loss.h"
+#include "solver/profile_cost.h"
+
+namespace lpcal {
+
+namespace {
+
+constexpr int P = kNumParams;
+using RowJ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// One scan's share of the sums (deterministic: its profiles in order).
+struct ScanSums {
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, 6);    // J^T J_eta over the scan
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6, 6);    // J_eta^T J_eta over the scan
+  Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(P, P);  // sum_profiles (J^T G_j)(J^T G_j)^T
+  double g2 = 0.0;                                    // sum |g|^2 (the jitter's trace)
+  double sum_sq = 0.0;
+  size_t points = 0;
+};
+
+void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
+                    const ParamVector& values, const PlateGeometry& plate,
+                    const PlateSurface& surface, double gate_mm, ScanSums* out) {
+  const double* intr = values.data() + kIntrinsicOffset;
+  const double* he = values.data() + kHandEyeOffset;
+  const double* pl = values.data() + kPlateOffset;
+  const double* parameters[3] = {intr, he, pl};
+  const Rigid3<double> flange_from_sensor = RigidFromPose(he);
+  RowJ j0, j1, j2;
+  std::vector<double> r;
+  for (size_t k : profiles) {
+    const ProfileObservation& po = obs.profiles[k];
+    const int n = static_cast<int>(po.end - po.begin);
+    const ProfileCost cost(plate, po.base_from_flange, obs.u.data() + po.begin,
+                           obs.v.data() + po.begin, n, surface, PointLoss::Gated(gate_mm));
+    r.resize(n);
+    j0.resize(n, kNumIntrinsics);
+    j1.resize(n, kPoseSize);
+    j2.resize(n, kPoseSize);
+    double* jacobians[3] = {j0.data(), j1.data(), j2.data()};
+    CHECK(cost.Evaluate(parameters, r.data(), jacobians));
+    const Rigid3<double> base_from_sensor = Compose(po.base_from_flange, flange_from_sensor);
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(P, 3);  // J^T G_j
+    for (int i = 0; i < n; ++i) {
+      if (!(std::abs(r[i]) < gate_mm)) continue;  // gated out: no residual, no slope
+      Eigen::Matrix<double, P, 1> a;
+      a.segment<kNumIntrinsics>(kIntrinsicOffset) = j0.row(i).transpose();
+      a.segment<kPoseSize>(kHandEyeOffset) = j1.row(i).transpose();
+      a.segment<kPoseSize>(kPlateOffset) = j2.row(i).transpose();
+      // g = dr/dP_B = -dr/d(X_BR, Y_BR, Z_BR); the lever P_B - o_S = R_BS P_S.
+      const Eigen::Vector3d g = -a.segment<3>(kPlateOffset);
+      double p_s[3], lever[3];
+      SensorPointFromPixel<double>(intr, obs.u[po.begin + i], obs.v[po.begin + i], p_s);
+      for (int row = 0; row < 3; ++row) {
+        lever[row] = base_from_sensor.R[3 * row] * p_s[0] +
+                     base_from_sensor.R[3 * row + 1] * p_s[1] +
+                     base_from_sensor.R[3 * row + 2] * p_s[2];
+      }
+      const Eigen::Vector3d l(lever[0], lever[1], lever[2]);
+      Eigen::Matrix<double, 6, 1> eta;
+      eta << g, l.cross(g);
+      out->H.noalias() += a * a.transpose();
+      out->C.noalias() += a * eta.transpose();
+      out->E.noalias() += eta * eta.transpose();
+      D.noalias() += a * g.transpose();
+      out->g2 += g.squaredNorm();
+      out->sum_sq += r[i] * r[i];
+      ++out->points;
+    }
+    out->Jit.noalias() += D * D.transpose();
+  }
+}
+
+}  // namespace
+
+InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
+                                      const PlateGeometry& plate, const PlateSurface& surface,
+                                      double gate_mm, const UncertaintyOptions& options,
+                                      int threads) {
+  int n_scans = 0;
+  for (const ProfileObservation& po : obs.profiles) n_scans = std::max(n_scans, po.scan + 1);
+  std::vector<std::vector<size_t>> by_scan(n_scans);
+  for (size_t k = 0; k < obs.profiles.size(); ++k) by_scan[obs.profiles[k].scan].push_back(k);
+  std::vector<ScanSums> per_scan(n_scans);
+  ParallelFor(n_scans, threads, [&](size_t begin, size_t end) {
+    for (size_t s = begin; s < end; ++s) {
+      AccumulateScan(obs, by_scan[s], values, plate, surface, gate_mm, &per_scan[s]);
+    }
+  });
+  const double ut2 = options.u_robot_mm * options.u_robot_mm;
+  const double ur = options.u_robot_deg * kDegToRad;
+  const double ur2 = ur * ur;
+  const double uj2 = options.u_jitter_mm * options.u_jitter_mm;
+  Eigen::Matrix<double, 6, 1> u_diag;
+  u_diag << ut2, ut2, ut2, ur2, ur2, ur2;
+  InformationSums sums;
+  sums.H = Eigen::MatrixXd::Zero(P, P);
+  sums.B = Eigen::MatrixXd::Zero(P, P);
+  for (const ScanSums& s : per_scan) {  // in scan order: the same sums on any thread count
+    sums.H += s.H;
+    sums.B += s.C * u_diag.asDiagonal() * s.C.transpose() + uj2 * s.Jit;
+    sums.trace_robot += (u_diag.asDiagonal() * s.E).trace() + uj2 * s.g2;
+    sums.sum_sq += s.sum_sq;
+    sums.points += s.points;
+  }
+  return sums;
+}
+
+CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,
+                                             const ParamVector& weights,
+                                             const UncertaintyOptions& options) {
+  CovarianceEstimate c;
+  c.estimate = options.estimate;
+  for (int i = 0; i < P; ++i) {
+    if (free[i]) c.params.push_back(i);
+  }
+  const int p = static_cast<int>(c.params.size());
+  c.points = sums.points;
+  if (p == 0 || sums.points <= static_cast<size_t>(p)) {
+    c.warnings.push_back("no covariance: " + std::to_string(sums.points) + " points for " +
+                         std::to_string(p) + " free parameters");
+    return c;
+  }
+  Eigen::MatrixXd H(p, p), B(p, p);
+  Eigen::VectorXd w(p);
+  for (int a = 0; a < p; ++a) {
+    w[a] = weights[c.params[a]];
+    for (int b = 0; b < p; ++b) {
+      H(a, b) = sums.H(c.params[a], c.params[b]);
+      B(a, b) = sums.B(c.params[a], c.params[b]);
+    }
+  }
+  // The reported singular values: J scaled by the paper's weights.
+  {
+    const Eigen::MatrixXd Hx = w.asDiagonal() * H * w.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hx, Eigen::EigenvaluesOnly);
+    CHECK_EQ(eig.info(), Eigen::Success);
+    c.singular_values.resize(p);
+    for (int k = 0; k < p; ++k)
+      c.singular_values[k] = std::sqrt(std::max(0.0, eig.eigenvalues()[p - 1 - k]));
+  }
+  // Rank and directions: J with unit columns, J_n = J N, N = diag(1 / |J_a|).
+  Eigen::VectorXd n(p);
+  for (int a = 0; a < p; ++a) n[a] = H(a, a) > 0.0 ? 1.0 / std::sqrt(H(a, a)) : 0.0;
+  const Eigen::MatrixXd Hn = n.asDiagonal() * H * n.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hn);
+  CHECK_EQ(eig.info(), Eigen::Success);
+  c.normalized_singular_values.resize(p);
+  c.singular_vectors.resize(p, p);
+  for (int k = 0; k < p; ++k) {  // Eigen sorts ascending; descending here
+    c.normalized_singular_values[k] = std::sqrt(std::max(0.0, eig.eigenvalues()[p - 1 - k]));
+    c.singular_vectors.col(k) = eig.eigenvectors().col(p - 1 - k);
+  }
+  const double s_max = c.normalized_singular_values[0];
+  Eigen::MatrixXd Hn_pinv = Eigen::MatrixXd::Zero(p, p);
+  for (int k = 0; k < p; ++k) {
+    const double s = c.normalized_singular_values[k];
+    if (s_max > 0.0 && s >= options.svd_threshold * s_max) {
+      ++c.rank;
+      Hn_pinv.noalias() +=
+          c.singular_vectors.col(k) * c.singular_vectors.col(k).transpose() / (s * s);
+    }
+  }
+  const Eigen::MatrixXd H_pinv = n.asDiagonal() * Hn_pinv * n.asDiagonal();
+  const double dof = static_cast<double>(sums.points) - c.rank;
+  c.s2_mm2 = sums.sum_sq / dof;
+  c.independent = c.s2_mm2 * H_pinv;
+  // The robot's predicted share of the residuals (what the fit could not absorb).
+  const double robot_residual = sums.trace_robot - (H_pinv * B).trace();
+  if (robot_residual > 1.5 * sums.sum_sq) {
+    std::ostringstream m;
+    m << "the stated robot accuracy (u_robot_mm " << options.u_robot_mm << ", u_robot_deg "
+      << options.u_robot_deg << ", u_jitter_mm " << options.u_jitter_mm << ") predicts "
+      << 100.0 * robot_residual / sums.sum_sq
+      << " % of the residuals' sum of squares: it is probably too large, and the robot "
+         "estimate of the uncertainty with it";
+    c.warnings.push_back(m.str());
+  }
+  // Detection part: what remains, at least 5 % of s^2 (the realized robot errors of 15
+  // scans scatter by ~20 % about their expectation, so the difference is noisy; this part
+  // is small beside the robot's in C_rob whenever the robot matters).
+  const double sigma2 = std::max(0.05 * c.s2_mm2, (sums.sum_sq - robot_residual) / dof);
+  c.sigma2_mm2 = sigma2;
+  c.robot = sigma2 * H_pinv + H_pinv * B * H_pinv;
+  c.computed = true;
+  return c;
+}
+
+double CovarianceEstimate::Std(int param) const {
+  if (!computed) return std::nan("");
+  for (size_t a = 0; a < params.size(); ++a) {
+    if (params[a] == param) return std::sqrt(std::max(0.0, Chosen()(a, a)));
+  }
+  return std::nan("");
+}
+
+Eigen::MatrixXd CovarianceEstimate::Correlation() const {
+  const Eigen::MatrixXd& C = Chosen();
+  Eigen::MatrixXd R = C;
+  for (int a = 0; a < C.rows(); ++a) {
+    for (int b = 0; b < C.cols(); ++b) {
+      const double d = std::sqrt(C(a, a) * C(b, b));
+      // Clamped: near a null direction C is PSD only to rounding.
+      R(a, b) = d > 0.0 ? std::clamp(C(a, b) / d, -1.0, 1.0) : 0.0;
+    }
+  }
+  return R;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,89 @@
+// Covariance of the calibrated parameters at the solution, from the final stage's residuals.
+//
+//   r_i(p)   the final stage's residuals: smooth plate of the last blend width, the gate of
+//            eq. 17 as the loss (a point beyond it contributes neither residual nor slope);
+//            i = 1..N over the accepted points
+//   J        dr/dp over the free parameters p (autodiff, ProfileCost); H = J^T J
+//
+// Singular values. Reported: those of J_x = J W, W the paper's weights (eq. 15). Rank and
+// directions: those of J with unit columns, J_n = J N, N = diag(1 / |J_a|), so that a
+// direction is weak only where columns are nearly dependent, not where a parameter's weight
+// is small: H_n = N H N = V diag(s_k^2) V^T (descending). A direction with
+// s_k < svd_threshold * s_1 is null (unobservable): it is left out of the pseudo-inverse
+// H^+ = N V diag(1 / s_k^2 over the kept k) V^T N and reported.
+//
+// Independent estimate (each point an independent measurement, as ceres::Covariance takes it):
+//   C_ind = s^2 H^+,   s^2 = sum r_i^2 / (N - rank)
+//
+// Robot estimate. The robot's error is one rigid error per scan (eta_k: translation t and a
+// rotation omega about the sensor's origin o_S, base axes; covariance U = diag(u_t^2 I,
+// u_r^2 I)) plus a translation jitter per profile (u_j^2 I). A point's base position moves by
+// delta = omega x (P_B - o_S) + t, so its residual by g . delta with g = dr/dP_B =
+// -dr/d(X_BR, Y_BR, Z_BR): dr/dt = g, dr/domega = (P_B - o_S) x g. The least-squares
+// estimator that ignores eta (lpcal's) then errs by dp = -H^+ J^T (J_eta eta + eps), whose
+// covariance (linearized) is the sandwich
+//   C_rob = sigma^2 H^+ + H^+ B H^+,
+//   B = sum_k (J^T J_eta,k) U (J^T J_eta,k)^T + u_j^2 sum_profiles (J^T G_j)(J^T G_j)^T,
+// with sigma^2 the detection part of the residual variance, from
+//   E[r^T r] = sigma^2 (N - rank) + tr(U J_eta^T J_eta) - tr(H^+ B)
+// (at least 5 % of s^2: see the code).
+// This is what repeated calibrations under that robot show (tested against Monte Carlo);
+// C_ind is several times smaller when the robot's error dominates.
+#ifndef LPCAL_SOLVER_COVARIANCE_H_
+#define LPCAL_SOLVER_COVARIANCE_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "model/parameters.h"
+#include "model/plate.h"
+#include "solver/calibration_options.h"
+#include "solver/observations.h"
+
+namespace lpcal {
+
+// The accumulated second moments, over all kNumParams columns (parameter units).
+struct InformationSums {
+  Eigen::MatrixXd H;       // J^T J                    (kNumParams^2)
+  Eigen::MatrixXd B;       // the sandwich's middle    (kNumParams^2)
+  double trace_robot = 0;  // tr(U J_eta^T J_eta)
+  double sum_sq = 0;       // sum r_i^2 (mm^2)
+  size_t points = 0;       // N
+};
+
+struct CovarianceEstimate {
+  bool computed = false;
+  std::vector<int> params;      // the free parameters: rows and columns of the matrices
+  Eigen::MatrixXd independent;  // C_ind, parameter units (mm, deg, px, 1)
+  Eigen::MatrixXd robot;        // C_rob
+  std::string estimate;         // which one `std` is: "robot" or "independent"
+  size_t points = 0;
+  int rank = 0;
+  double s2_mm2 = 0.0;                         // residual variance s^2
+  double sigma2_mm2 = 0.0;                     // its detection part (robot model)
+  Eigen::VectorXd singular_values;             // of J_x (weighted), descending
+  Eigen::VectorXd normalized_singular_values;  // of J_n (unit columns), descending
+  Eigen::MatrixXd singular_vectors;            // columns: J_n's right singular vectors
+  std::vector<std::string> warnings;
+
+  const Eigen::MatrixXd& Chosen() const { return estimate == "robot" ? robot : independent; }
+  // The std of parameter i (NaN if i is not free or not computed).
+  double Std(int param) const;
+  Eigen::MatrixXd Correlation() const;
+};
+
+// H, B, ... over the final stage's points (see the header comment).
+InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
+                                      const PlateGeometry& plate, const PlateSurface& surface,
+                                      double gate_mm, const UncertaintyOptions& options,
+                                      int threads);
+
+// The linear algebra of the header on given sums (tested on closed-form linear models).
+CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,
+                                             const ParamVector& weights,
+                                             const UncertaintyOptions& options);
+
+}  // namespace lpcal
+
+#endif  // LPCAL_SOLVER_COVARIANCE_H_

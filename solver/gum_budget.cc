@@ -1,0 +1,162 @@
+#include "solver/gum_budget.h"
+
+#include <ceres/jet.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/transform_chain.h"
+#include "solver/deviation.h"
+
+namespace lpcal {
+
+namespace {
+
+// u_V from the data: residuals in pixels of v on the flat top, in the columns within
+// `half_band` of the image centre.
+double DetectionVFromData(const Observations& obs, const ParamVector& values,
+                          const PlateGeometry& plate, int width, double half_band, size_t* used) {
+  using J1 = ceres::Jet<double, 1>;
+  using J2 = ceres::Jet<double, 2>;
+  J1 intr[kNumIntrinsics], he[kPoseSize], pl[kPoseSize];
+  for (int i = 0; i < kNumIntrinsics; ++i) intr[i] = J1(values[kIntrinsicOffset + i]);
+  for (int i = 0; i < kPoseSize; ++i) {
+    he[i] = J1(values[kHandEyeOffset + i]);
+    pl[i] = J1(values[kPlateOffset + i]);
+  }
+  const double centre = 0.5 * (width - 1);
+  std::vector<double> px;
+  for (const ProfileObservation& po : obs.profiles) {
+    for (uint32_t i = po.begin; i < po.end; ++i) {
+      if (std::abs(obs.u[i] - centre) > half_band) continue;
+      J1 p[3];
+      PlatePointFromPixel(intr, he, pl, po.base_from_flange, J1(obs.u[i]), J1(obs.v[i], 0), p);
+      if (!plate.Contains(p[0].a, p[1].a)) continue;
+      const J2 h = PlateHeight(plate, J2(p[0].a, 0), J2(p[1].a, 1), 0.0);
+      if (h.v[0] != 0.0 || h.v[1] != 0.0) continue;  // a groove's wall or floor
+      const J1 e = J1(h.a) - p[2];
+      if (!(std::abs(e.v[0]) > 0.0)) continue;
+      px.push_back(e.a / e.v[0]);
+    }
+  }
+  *used = px.size();
+  return RobustSigma(px);
+}
+
+constexpr size_t kMinFlatPoints = 1000;
+
+}  // namespace
+
+GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const ParamVector& values,
+                           const CovarianceEstimate& covariance, const CalibrationOptions& options,
+                           int scan) {
+  GumBudget g;
+  if (scans.scans.empty()) return g;
+  const UncertaintyOptions& uo = options.uncertainty;
+  g.u_px = 0.5 * (scans.width - 1);
+  g.v_px = 0.5 * ((scans.height > 0 ? scans.height : 2.0 * values[kCV] + 1.0) - 1);
+  if (scan >= 0) {
+    g.scan = std::min(scan, static_cast<int>(scans.scans.size()) - 1);
+  } else {  // the scan whose middle profile sees the image centre nearest the plate's top
+    double best = 1e300;
+    for (size_t k = 0; k < scans.scans.size(); ++k) {
+      const Scan& sk = scans.scans[k];
+      double q[3];
+      PlatePointFromPixel(values.data() + kIntrinsicOffset, values.data() + kHandEyeOffset,
+                          values.data() + kPlateOffset,
+                          RigidFromPose(sk.poses[sk.NumProfiles() / 2].data()), g.u_px, g.v_px, q);
+      if (std::abs(q[2]) < best) {
+        best = std::abs(q[2]);
+        g.scan = static_cast<int>(k);
+      }
+    }
+  }
+  const Scan& s = scans.scans[g.scan];
+  g.profile = static_cast<int>(s.NumProfiles() / 2);
+  const Rigid3<double> base_from_flange = RigidFromPose(s.poses[g.profile].data());
+
+  // Sensitivities: one Jet over the 24 parameters and u, v.
+  constexpr int N = kNumParams + 2;
+  using J = ceres::Jet<double, N>;
+  J p[kNumParams];
+  for (int i = 0; i < kNumParams; ++i) p[i] = J(values[i], i);
+  J point[3];
+  PlatePointFromPixel(p + kIntrinsicOffset, p + kHandEyeOffset, p + kPlateOffset, base_from_flange,
+                      J(g.u_px, kNumParams), J(g.v_px, kNumParams + 1), point);
+  for (int a = 0; a < 3; ++a) {
+    g.point_mm[a] = point[a].a;
+    for (int i = 0; i < kNumParams; ++i) g.c_param[a][i] = point[a].v[i];
+    g.c_u[a] = point[a].v[kNumParams];
+    g.c_v[a] = point[a].v[kNumParams + 1];
+  }
+
+  g.u_u_px = uo.u_u_px;
+  if (uo.u_v_px >= 0.0) {
+    g.u_v_px = uo.u_v_px;
+  } else {
+    g.u_v_from_data = true;
+    // The central half of the columns; the scans may look at a groove there (the paper's
+    // plan has the central groove under the image centre), then every column.
+    g.u_v_px = DetectionVFromData(obs, values, options.plate, scans.width, 0.25 * scans.width,
+                                  &g.u_v_points);
+    if (g.u_v_points < kMinFlatPoints) {
+      g.u_v_px =
+          DetectionVFromData(obs, values, options.plate, scans.width, scans.width, &g.u_v_points);
+    }
+  }
+  g.u_robot_mm = uo.u_robot_mm;
+  g.u_robot_deg = uo.u_robot_deg;
+  g.u_jitter_mm = uo.u_jitter_mm;
+
+  // The lever from the sensor's origin to the point, in {R}.
+  double p_s[3];
+  SensorPointFromPixel<double>(values.data() + kIntrinsicOffset, g.u_px, g.v_px, p_s);
+  const Rigid3<double> base_from_sensor =
+      Compose(base_from_flange, RigidFromPose(values.data() + kHandEyeOffset));
+  const Rigid3<double> base_from_plate = RigidFromPose(values.data() + kPlateOffset);
+  double lever_b[3], lever_r[3];
+  for (int r = 0; r < 3; ++r) {
+    lever_b[r] = base_from_sensor.R[3 * r] * p_s[0] + base_from_sensor.R[3 * r + 1] * p_s[1] +
+                 base_from_sensor.R[3 * r + 2] * p_s[2];
+  }
+  for (int r = 0; r < 3; ++r) {  // R_BR^T lever_B
+    lever_r[r] = base_from_plate.R[r] * lever_b[0] + base_from_plate.R[3 + r] * lever_b[1] +
+                 base_from_plate.R[6 + r] * lever_b[2];
+  }
+  const double l2 = lever_r[0] * lever_r[0] + lever_r[1] * lever_r[1] + lever_r[2] * lever_r[2];
+  const double ur = uo.u_robot_deg * kDegToRad;
+
+  g.covariance_estimate = covariance.estimate;
+  const Eigen::MatrixXd* C = covariance.computed ? &covariance.Chosen() : nullptr;
+  double sum_det = 0.0, sum_rob = 0.0, sum_tp = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double det = std::pow(g.c_u[a] * g.u_u_px, 2) + std::pow(g.c_v[a] * g.u_v_px, 2);
+    const double rob = uo.u_robot_mm * uo.u_robot_mm + ur * ur * (l2 - lever_r[a] * lever_r[a]) +
+                       uo.u_jitter_mm * uo.u_jitter_mm;
+    double tp = 0.0;
+    if (C) {
+      for (size_t i = 0; i < covariance.params.size(); ++i) {
+        for (size_t j = 0; j < covariance.params.size(); ++j) {
+          tp +=
+              g.c_param[a][covariance.params[i]] * (*C)(i, j) * g.c_param[a][covariance.params[j]];
+        }
+      }
+    }
+    tp = std::max(0.0, tp);
+    g.detection[a] = std::sqrt(det);
+    g.robot[a] = std::sqrt(rob);
+    g.transformation[a] = std::sqrt(tp);
+    g.combined[a] = std::sqrt(det + rob + tp);
+    sum_det += det;
+    sum_rob += rob;
+    sum_tp += tp;
+  }
+  g.detection[3] = std::sqrt(sum_det);
+  g.robot[3] = std::sqrt(sum_rob);
+  g.transformation[3] = std::sqrt(sum_tp);
+  g.combined[3] = std::sqrt(sum_det + sum_rob + sum_tp);
+  g.computed = true;
+  return g;
+}
+
+}  // namespace lpcal

@@ -1,0 +1,151 @@
+#include "solver/monte_carlo.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "solver/uniform.h"
+
+namespace lpcal {
+
+std::string MonteCarloOptions::Check() const {
+  std::ostringstream err;
+  if (mode != "noise" && mode != "starts" && mode != "hand-eye")
+    err << "mode must be noise, starts or hand-eye (is \"" << mode << "\"); ";
+  if (runs < 2) err << "runs must be >= 2; ";
+  if (!(rotation_spread_deg >= 0.0) || !(translation_spread_mm >= 0.0))
+    err << "spreads must be >= 0; ";
+  err << simulation.Check() << calibration.Check();
+  return err.str();
+}
+
+namespace {
+
+double Median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The hand-eye offset of run r: U(+-spread) per free hand-eye parameter, from its own seed.
+ParamVector HandEyeOffset(const MonteCarloOptions& o, int r) {
+  std::seed_seq seq{static_cast<uint64_t>(o.simulation.seed), static_cast<uint64_t>(r)};
+  std::mt19937_64 rng(seq);
+  ParamVector d{};
+  for (int i = kHandEyeOffset; i < kHandEyeOffset + kPoseSize; ++i) {
+    const double spread = i < kHandEyeOffset + 3 ? o.translation_spread_mm : o.rotation_spread_deg;
+    const double u = 2.0 * Uniform01(&rng) - 1.0;  // drawn for every parameter: fixed order
+    if (o.calibration.optimize[i]) d[i] = spread * u;
+  }
+  return d;
+}
+
+}  // namespace
+
+MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
+                               const std::function<void(const MonteCarloRun&)>& progress) {
+  const std::string error = options.Check();
+  CHECK(error.empty()) << error;
+  MonteCarloReport report;
+  report.options = options;
+  SimulationOutput shared;  // mode starts: one simulation
+  if (options.mode == "starts") shared = Simulate(options.simulation);
+  for (int r = 0; r < options.runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MonteCarloRun run;
+    run.run = r;
+    SimulationOptions so = options.simulation;
+    CalibrationOptions co = options.calibration;
+    co.lm.dev_every_iteration = false;
+    if (options.mode == "noise") {
+      so.seed = options.simulation.seed + static_cast<uint64_t>(r);
+    } else {
+      const ParamVector d = HandEyeOffset(options, r);
+      for (int i = 0; i < kNumParams; ++i) {
+        co.values[i] += d[i];
+        if (options.mode == "hand-eye") so.truth[i] += d[i];
+      }
+      if (options.mode == "hand-eye") so.seed = options.simulation.seed + static_cast<uint64_t>(r);
+    }
+    run.seed = so.seed;
+    run.truth = so.truth;
+    const SimulationOutput local = options.mode == "starts" ? SimulationOutput() : Simulate(so);
+    const ScanSet& scans = options.mode == "starts" ? shared.scans : local.scans;
+    const CalibrationResult result = Calibrate(scans, co);
+    run.values = result.values;
+    run.converged = result.converged;
+    run.dev_mm = result.dev_mm;
+    const CovarianceEstimate& c = result.covariance;
+    for (int i = 0; i < kNumParams; ++i) {
+      run.std_robot[i] = run.std_independent[i] = std::nan("");
+    }
+    if (c.computed) {
+      for (size_t a = 0; a < c.params.size(); ++a) {
+        run.std_robot[c.params[a]] = std::sqrt(std::max(0.0, c.robot(a, a)));
+        run.std_independent[c.params[a]] = std::sqrt(std::max(0.0, c.independent(a, a)));
+      }
+    }
+    run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (progress) progress(run);
+    report.runs.push_back(run);
+  }
+  std::vector<const MonteCarloRun*> ok;
+  for (const MonteCarloRun& run : report.runs) {
+    if (run.converged) ok.push_back(&run);
+  }
+  report.converged = static_cast<int>(ok.size());
+  std::vector<int> free;
+  for (int i = 0; i < kNumParams; ++i) {
+    if (options.calibration.optimize[i]) free.push_back(i);
+  }
+  // In hand-eye mode the truth moves: spreads of the error (value - truth), which for the
+  // parameters that stay is the spread of the value.
+  auto error_of = [](const MonteCarloRun& run, int i) { return run.values[i] - run.truth[i]; };
+  const double n = static_cast<double>(ok.size());
+  std::vector<double> mean_err(free.size(), 0.0);
+  for (size_t a = 0; a < free.size(); ++a) {
+    MonteCarloParameter p;
+    p.param = free[a];
+    std::vector<double> sr, si;
+    int within = 0;
+    for (const MonteCarloRun* run : ok) {
+      p.mean += run->values[p.param] / n;
+      mean_err[a] += error_of(*run, p.param) / n;
+      sr.push_back(run->std_robot[p.param]);
+      si.push_back(run->std_independent[p.param]);
+      if (std::abs(error_of(*run, p.param)) <= 3.0 * run->std_robot[p.param]) ++within;
+    }
+    double ss = 0.0;
+    for (const MonteCarloRun* run : ok) {
+      const double e = error_of(*run, p.param) - mean_err[a];
+      ss += e * e;
+    }
+    p.spread = n > 1 ? std::sqrt(ss / (n - 1)) : std::nan("");
+    p.std_robot = Median(sr);
+    p.std_independent = Median(si);
+    p.within_3_std = n > 0 ? within / n : std::nan("");
+    p.mean_error = mean_err[a];
+    report.parameters.push_back(p);
+  }
+  report.sample_covariance.assign(free.size(), std::vector<double>(free.size(), std::nan("")));
+  if (n > 1) {
+    for (size_t a = 0; a < free.size(); ++a) {
+      for (size_t b = 0; b < free.size(); ++b) {
+        double s = 0.0;
+        for (const MonteCarloRun* run : ok) {
+          s += (error_of(*run, free[a]) - mean_err[a]) * (error_of(*run, free[b]) - mean_err[b]);
+        }
+        report.sample_covariance[a][b] = s / (n - 1);
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace lpcal

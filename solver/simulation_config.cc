@@ -1,0 +1,26 @@
+#include "solver/simulation_config.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/deviation.h"
+#include "solver/observations.h"
+
+namespace lpcal {
+
+SimulationConfig ConfigForSimulation(const SimulationOptions& o, const ScanSet& scans) {
+  SimulationConfig out;
+  CalibrationOptions& config = out.options;
+  for (int i = 0; i < kNumParams; ++i) {
+    if (!config.optimize[i]) config.values[i] = o.truth[i];
+  }
+  config.uncertainty.u_robot_mm = o.robot_translation_mm;
+  config.uncertainty.u_robot_deg = o.robot_rotation_deg;
+  config.uncertainty.u_jitter_mm = o.robot_jitter_mm;
+  const Observations obs = BuildObservations(scans, config.clip, config.reduction);
+  out.dev_truth_mm = ExactDev(obs, o.truth, config).dev_mm;
+  config.dev_max_mm = std::max(config.dev_max_mm, std::ceil(120.0 * out.dev_truth_mm) / 100.0);
+  return out;
+}
+
+}  // namespace lpcal

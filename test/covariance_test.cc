@@ -1,0 +1,240 @@
+// Covariance (solver/covariance.h) and identifiability (solver/identifiability.h):
+// closed-form linear models, Ceres' own covariance on a small calibration, and the theta
+// degeneracy named on a constructed case.
+#include "solver/covariance.h"
+
+#include <ceres/covariance.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "model/simulator.h"
+#include "solver/calibrate.h"
+#include "solver/identifiability.h"
+#include "solver/point_loss.h"
+#include "test/small_simulation.h"
+
+namespace lpcal {
+namespace {
+
+constexpr int P = kNumParams;
+
+// A linear model y = A x + sum_k Z_k eta_k + eps over `free` columns of A (the others zero),
+// in clusters of `per_cluster` rows, eta_k ~ N(0, diag(u)), eps ~ N(0, sigma^2).
+struct LinearModel {
+  Eigen::MatrixXd A;               // N x P
+  std::vector<Eigen::MatrixXd> Z;  // per cluster, per_cluster x 6
+  int per_cluster = 0;
+};
+
+LinearModel MakeModel(int clusters, int per_cluster, const std::vector<int>& free, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  LinearModel m;
+  m.per_cluster = per_cluster;
+  const int N = clusters * per_cluster;
+  m.A = Eigen::MatrixXd::Zero(N, P);
+  // Rows of a cluster alike (a scan's points see the parameters alike), unequal column scales.
+  for (int k = 0; k < clusters; ++k) {
+    for (int c : free) {
+      const double shared = n01(rng);
+      for (int i = k * per_cluster; i < (k + 1) * per_cluster; ++i) {
+        m.A(i, c) = (shared + 0.3 * n01(rng)) * (1.0 + c);
+      }
+    }
+  }
+  for (int k = 0; k < clusters; ++k) {
+    Eigen::MatrixXd z(per_cluster, 6);
+    for (int i = 0; i < per_cluster; ++i) {
+      for (int j = 0; j < 6; ++j) z(i, j) = n01(rng) + (j == 0 ? 1.0 : 0.0);  // a shared offset
+    }
+    m.Z.push_back(z);
+  }
+  return m;
+}
+
+// The sums of covariance.h for residuals r of a fit of y.
+InformationSums Sums(const LinearModel& m, const Eigen::VectorXd& r, const Eigen::VectorXd& u) {
+  InformationSums s;
+  s.H = m.A.transpose() * m.A;
+  s.B = Eigen::MatrixXd::Zero(P, P);
+  for (size_t k = 0; k < m.Z.size(); ++k) {
+    const Eigen::MatrixXd Ak = m.A.middleRows(k * m.per_cluster, m.per_cluster);
+    const Eigen::MatrixXd C = Ak.transpose() * m.Z[k];
+    s.B += C * u.asDiagonal() * C.transpose();
+    s.trace_robot += (u.asDiagonal() * (m.Z[k].transpose() * m.Z[k])).trace();
+  }
+  s.sum_sq = r.squaredNorm();
+  s.points = r.size();
+  return s;
+}
+
+ParamFlags Flags(const std::vector<int>& free) {
+  ParamFlags f{};
+  for (int c : free) f[c] = true;
+  return f;
+}
+
+ParamVector Ones() {
+  ParamVector w;
+  w.fill(1.0);
+  return w;
+}
+
+// Independent noise: C_ind = s^2 (A^T A)^-1 exactly.
+TEST(CovarianceTest, LinearModelClosedForm) {
+  const std::vector<int> free = {0, 3, 5, 12, 20};
+  const LinearModel m = MakeModel(10, 50, free, 7);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::VectorXd y(m.A.rows());
+  for (int i = 0; i < y.size(); ++i) y[i] = 0.3 * n01(rng);
+  Eigen::MatrixXd Af(m.A.rows(), free.size());
+  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
+  const Eigen::VectorXd x = Af.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd r = y - Af * x;
+  UncertaintyOptions o;
+  o.u_robot_mm = o.u_robot_deg = o.u_jitter_mm = 0.0;
+  const CovarianceEstimate c =
+      CovarianceFromInformation(Sums(m, r, Eigen::VectorXd::Zero(6)), Flags(free), Ones(), o);
+  ASSERT_TRUE(c.computed);
+  EXPECT_EQ(c.rank, 5);
+  const double s2 = r.squaredNorm() / (r.size() - 5.0);
+  const Eigen::MatrixXd expected = s2 * (Af.transpose() * Af).inverse();
+  EXPECT_LT((c.independent - expected).norm(), 1e-10 * expected.norm());
+  // Without robot error the robot estimate is the independent one.
+  EXPECT_LT((c.robot - c.independent).norm(), 1e-10 * expected.norm());
+}
+
+// Clustered errors: the robot estimate matches the spread of 2000 least-squares fits of
+// re-drawn data (each std to 6 %: 2000 draws give a std's std of 1.6 %), while the
+// independent estimate is far too small.
+TEST(CovarianceTest, ClusteredErrorsMatchMonteCarlo) {
+  const std::vector<int> free = {0, 3, 12, 20};
+  const LinearModel m = MakeModel(15, 40, free, 3);
+  const Eigen::VectorXd u = (Eigen::VectorXd(6) << 0.04, 0.04, 0.04, 0.01, 0.01, 0.01).finished();
+  const double sigma = 0.05;
+  Eigen::MatrixXd Af(m.A.rows(), free.size());
+  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
+  const auto qr = Af.colPivHouseholderQr();
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const int draws = 2000;
+  Eigen::MatrixXd xs(draws, free.size());
+  Eigen::VectorXd first_r;
+  for (int d = 0; d < draws; ++d) {
+    Eigen::VectorXd y(m.A.rows());
+    for (int i = 0; i < y.size(); ++i) y[i] = sigma * n01(rng);
+    for (size_t k = 0; k < m.Z.size(); ++k) {
+      Eigen::VectorXd eta(6);
+      for (int j = 0; j < 6; ++j) eta[j] = std::sqrt(u[j]) * n01(rng);
+      y.segment(k * m.per_cluster, m.per_cluster) += m.Z[k] * eta;
+    }
+    const Eigen::VectorXd x = qr.solve(y);
+    xs.row(d) = x.transpose();
+    if (d == 0) first_r = y - Af * x;
+  }
+  UncertaintyOptions o;
+  // The analytic estimate from one realization's residuals, as a calibration has it.
+  const CovarianceEstimate c =
+      CovarianceFromInformation(Sums(m, first_r, u), Flags(free), Ones(), o);
+  ASSERT_TRUE(c.computed);
+  const Eigen::RowVectorXd mean = xs.colwise().mean();
+  for (size_t a = 0; a < free.size(); ++a) {
+    const double mc = std::sqrt((xs.col(a).array() - mean[a]).square().sum() / (draws - 1));
+    EXPECT_NEAR(std::sqrt(c.robot(a, a)) / mc, 1.0, 0.06) << "parameter column " << free[a];
+    EXPECT_LT(std::sqrt(c.independent(a, a)) / mc, 0.6) << "parameter column " << free[a];
+  }
+}
+
+// The same numbers as ceres::Covariance (DENSE_SVD) on a small calibration, where Ceres can
+// still form the dense Jacobian.
+TEST(CovarianceTest, MatchesCeresCovariance) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 6));
+  CalibrationOptions o;
+  o.lm.dev_every_iteration = false;
+  for (int i = 0; i < P; ++i) {
+    if (!o.optimize[i]) o.values[i] = PaperTruth()[i];
+  }
+  const CalibrationResult r = Calibrate(sim.scans, o);
+  ASSERT_TRUE(r.covariance.computed);
+  const Observations obs = BuildObservations(sim.scans, o.clip, o.reduction);
+  CalibrationOptions at = o;
+  at.values = r.values;
+  CalibrationProblem cp(obs, at);
+  const PlateSurface surface(o.lm.blend_schedule_mm.back());
+  std::unique_ptr<ceres::Problem> problem = cp.Build(surface, PointLoss::Gated(r.gate_mm));
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;  // every direction below min_reciprocal_condition_number dropped
+  co.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance cov(co);
+  const std::vector<const double*> blocks = {cp.intrinsics(), cp.hand_eye(), cp.plate()};
+  ASSERT_TRUE(cov.Compute(blocks, problem.get()));
+  Eigen::MatrixXd full(P, P);
+  const int offsets[3] = {kIntrinsicOffset, kHandEyeOffset, kPlateOffset};
+  const int sizes[3] = {kNumIntrinsics, kPoseSize, kPoseSize};
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(sizes[a], sizes[b]);
+      ASSERT_TRUE(cov.GetCovarianceBlock(blocks[a], blocks[b], m.data()));
+      full.block(offsets[a], offsets[b], sizes[a], sizes[b]) = m;
+    }
+  }
+  const CovarianceEstimate& c = r.covariance;
+  for (size_t a = 0; a < c.params.size(); ++a) {
+    for (size_t b = 0; b < c.params.size(); ++b) {
+      const double ceres_value = c.s2_mm2 * full(c.params[a], c.params[b]);
+      const double scale = std::sqrt(c.independent(a, a) * c.independent(b, b));
+      // Both are the same pseudo-inverse of J^T J; 1e-6 of the stds leaves room for Ceres'
+      // SVD of the dense J against our eigen-decomposition of J^T J.
+      EXPECT_NEAR(c.independent(a, b), ceres_value, 1e-6 * scale)
+          << ParamName(c.params[a]) << ", " << ParamName(c.params[b]);
+    }
+  }
+}
+
+// theta turns {S} about Z_S exactly as the hand-eye rotation can: with both free the
+// analysis names a null direction through theta and recommends fixing theta.
+TEST(IdentifiabilityTest, ThetaWithHandEyeRotationIsNamed) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 8));
+  CalibrationOptions o;
+  for (int i = 0; i < P; ++i) {
+    if (!o.optimize[i]) o.values[i] = PaperTruth()[i];
+  }
+  o.optimize[kTheta] = true;
+  o.lm.dev_every_iteration = false;
+  o.lm.max_iterations_per_stage = 20;
+  const CalibrationResult r = Calibrate(sim.scans, o);
+  const Identifiability& id = r.identifiability;
+  ASSERT_TRUE(id.computed);
+  ASSERT_FALSE(id.weak.empty());
+  const WeakDirection& d = id.weak.front();
+  EXPECT_TRUE(d.null) << d.relative;
+  bool has_theta = false;
+  for (const auto& [param, v] : d.components) has_theta |= param == kTheta;
+  EXPECT_TRUE(has_theta);
+  EXPECT_EQ(d.recommend_fix, kTheta);
+  ASSERT_FALSE(id.recommend_fix.empty());
+  EXPECT_EQ(id.recommend_fix.front(), kTheta);
+  // The rank drops by one and theta's direction is out of the covariance.
+  EXPECT_EQ(r.covariance.rank, static_cast<int>(r.covariance.params.size()) - 1);
+}
+
+// The paper's set (theta, cU, cV, k2, dU, dV fixed): no weak direction.
+TEST(IdentifiabilityTest, PaperSetHasNoWeakDirection) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 8));
+  CalibrationOptions o;
+  for (int i = 0; i < P; ++i) {
+    if (!o.optimize[i]) o.values[i] = PaperTruth()[i];
+  }
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult r = Calibrate(sim.scans, o);
+  ASSERT_TRUE(r.identifiability.computed);
+  EXPECT_TRUE(r.identifiability.weak.empty());
+  EXPECT_EQ(r.covariance.rank, static_cast<int>(r.covariance.params.size()));
+}
+
+}  // namespace
+}  // namespace lpcal

@@ -1,0 +1,97 @@
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "io/config_io.h"
+#include "io/monte_carlo_io.h"
+#include "io/result_io.h"
+#include "solver/monte_carlo.h"
+#include "solver/simulation_config.h"
+#include "tools/args.h"
+#include "tools/commands.h"
+
+namespace lpcal {
+
+int RunMonteCarloCommand(int argc, char** argv) {
+  Args args(
+      "montecarlo",
+      "Checks the uncertainty that calibrations report against the spread of many\n"
+      "calibrations of simulated data (solver/monte_carlo.h):\n"
+      "  noise     re-simulated noise realizations (the paper's Figure 12)\n"
+      "  starts    one simulation from randomized initial values (Table 1)\n"
+      "  hand-eye  re-simulated set-ups with the hand-eye pose changed (Table 2)\n"
+      "Prints, per free parameter, the spread beside the reported std (robot and\n"
+      "independent estimates); writes every run (lpcal-montecarlo/1).",
+      {{"mode", "NAME", "noise | starts | hand-eye", "noise"},
+       {"preset", "NAME", "paper | cnc | detection-only", "paper"},
+       {"profiles", "N", "profiles per scan (426 = the paper's full density)", "40"},
+       {"runs", "N", "calibrations", "20"},
+       {"seed", "N", "the first run's simulation seed (run r: seed + r)", "1"},
+       {"config", "FILE", "configuration (default: the one lpcal simulate writes)", ""},
+       {"rotation-spread", "DEG", "starts, hand-eye: U(+-DEG) on the hand-eye rotations", "5"},
+       {"translation-spread", "MM", "starts, hand-eye: U(+-MM) on its translations", "7.5"},
+       {"threads", "N", "threads per calibration (0: all cores)", "0"},
+       {"out", "FILE", "report (lpcal-montecarlo/1)", ""}});
+  if (!args.Parse(argc, argv)) return 0;
+  const std::string out_path = args.Required("out");
+  MonteCarloOptions o;
+  o.mode = args.Get("mode");
+  try {
+    o.simulation = PresetOptions(args.Get("preset"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--preset: ") + e.what());
+  }
+  o.simulation.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  o.simulation.profiles_per_scan = args.GetInt("profiles");
+  if (o.simulation.profiles_per_scan < 2) throw UsageError("--profiles must be at least 2");
+  o.simulation.step_mm = 0.28 * 425.0 / (o.simulation.profiles_per_scan - 1);
+  o.simulation.threads = args.GetInt("threads");
+  o.runs = args.GetInt("runs");
+  o.rotation_spread_deg = args.GetDouble("rotation-spread");
+  o.translation_spread_mm = args.GetDouble("translation-spread");
+  if (args.Has("config")) {
+    RefuseOverwrite(out_path, args.Get("config"));
+    o.calibration = ReadConfig(args.Get("config"));
+  } else {
+    // DEV_max from the first run's data (every run has the same set-up).
+    const SimulationOutput first = Simulate(o.simulation);
+    o.calibration = ConfigForSimulation(o.simulation, first.scans).options;
+  }
+  o.calibration.lm.threads = args.GetInt("threads");
+  const std::string error = o.Check();
+  if (!error.empty()) throw UsageError(error);
+
+  const InterruptGuard interrupt;
+  std::fprintf(stderr, "montecarlo: %d runs, mode %s, preset %s, %d profiles per scan\n", o.runs,
+               o.mode.c_str(), args.Get("preset").c_str(), o.simulation.profiles_per_scan);
+  MonteCarloReport report;
+  try {
+    report = RunMonteCarlo(o, [&](const MonteCarloRun& run) {
+      std::fprintf(stderr, "run %3d  seed %llu  %s  DEV %.5f mm  %.1f s\n", run.run,
+                   static_cast<unsigned long long>(run.seed),
+                   run.converged ? "converged    " : "NOT converged", run.dev_mm, run.seconds);
+      if (interrupt.flag()->load()) throw std::runtime_error("interrupted");
+    });
+  } catch (const std::runtime_error& e) {
+    if (!interrupt.flag()->load()) throw;
+    std::fprintf(stderr, "lpcal montecarlo: interrupted; nothing written\n");
+    return kExitInterrupted;
+  }
+  WriteJsonFile(MonteCarloToJson(report, args.Get("preset"), CommandLine("montecarlo", argc, argv)),
+                out_path);
+
+  std::printf("%d of %d runs converged; std reported (median over runs) against the spread\n",
+              report.converged, o.runs);
+  std::printf("%-7s %-4s %13s %11s %11s %7s %11s %7s %8s\n", "param", "unit", "mean", "spread",
+              "std robot", "ratio", "std indep", "ratio", "|e|<3std");
+  for (const MonteCarloParameter& p : report.parameters) {
+    std::printf("%-7s %-4s %13.6f %11.3g %11.3g %7.2f %11.3g %7.2f %7.0f%%\n", ParamName(p.param),
+                ParamTable()[p.param].unit, p.mean, p.spread, p.std_robot, p.std_robot / p.spread,
+                p.std_independent, p.std_independent / p.spread, 100.0 * p.within_3_std);
+  }
+  std::printf("wrote %s\n", out_path.c_str());
+  return report.converged == o.runs ? 0 : 1;
+}
+
+}  // namespace lpcal
