@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -393,6 +394,43 @@ ParamVector ParseParameterValues(const ojson& j, const std::string& name) {
 
 ParamVector ReadParameterValues(const std::string& path) {
   return ParseParameterValues(ReadJsonFile(path), path);
+}
+
+ParameterCovariance ReadCalibrationCovariance(const std::string& path) {
+  const ojson j = ReadJsonFile(path);
+  const Reader r(path);
+  ParameterCovariance out;
+  if (!j.is_object() || !j.contains("uncertainty")) return out;
+  const ojson& u = j["uncertainty"];
+  r.ExpectObject(u, "uncertainty");
+  if (!u.contains("parameters") || !u.contains("covariance")) return out;
+  const ojson& names = u["parameters"];
+  const ojson& m = u["covariance"];
+  if (!names.is_array()) r.Fail("uncertainty.parameters", "must be an array of names");
+  if (!m.is_array() || m.size() != names.size())
+    r.Fail("uncertainty.covariance", "must be a square array matching uncertainty.parameters");
+  std::vector<int> all, keep;
+  for (size_t a = 0; a < names.size(); ++a) {
+    const std::string place = "uncertainty.parameters[" + std::to_string(a) + "]";
+    const std::string name = r.String(names[a], place);
+    const std::optional<int> index = FindParam(name);
+    if (!index) r.Fail(place, "\"" + name + "\" is not a parameter");
+    const int i = *index;
+    all.push_back(i);
+    if (i < kPlateOffset) keep.push_back(static_cast<int>(a));
+  }
+  out.matrix.resize(keep.size(), keep.size());
+  for (size_t a = 0; a < keep.size(); ++a) {
+    const std::string row_place = "uncertainty.covariance[" + std::to_string(keep[a]) + "]";
+    const ojson& row = m[keep[a]];
+    if (!row.is_array() || row.size() != names.size())
+      r.Fail(row_place, "must hold " + std::to_string(names.size()) + " numbers");
+    for (size_t b = 0; b < keep.size(); ++b) {
+      out.matrix(a, b) = r.Number(row[keep[b]], row_place + "[" + std::to_string(keep[b]) + "]");
+    }
+    out.params.push_back(all[keep[a]]);
+  }
+  return out;
 }
 
 ojson ConfigToJson(const CalibrationOptions& o) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "solver/calibration_options.h"
+#include "solver/locate.h"
 
 namespace lpcal {
 
@@ -25,6 +26,11 @@ CalibrationOptions ParseConfig(const nlohmann::ordered_json& j, const std::strin
 // none needs to be marked optimize.
 ParamVector ReadParameterValues(const std::string& path);
 ParamVector ParseParameterValues(const nlohmann::ordered_json& j, const std::string& name);
+
+// The covariance of a calibration result (its "uncertainty" section: the matrix that `std`
+// is the root of), restricted to the intrinsics and the hand-eye pose; empty when the file
+// holds none (a configuration, an older result). Throws InputError on a malformed one.
+ParameterCovariance ReadCalibrationCovariance(const std::string& path);
 
 // The full configuration, defaults included.
 nlohmann::ordered_json ConfigToJson(const CalibrationOptions& options);

@@ -14,6 +14,12 @@ SimulationConfig ConfigForSimulation(const SimulationOptions& o, const ScanSet& 
   for (int i = 0; i < kNumParams; ++i) {
     if (!config.optimize[i]) config.values[i] = o.truth[i];
   }
+  // The plate's initial pose: Table A1's offset from the paper's truth, from wherever the
+  // simulated plate lies (Table A1 itself for the paper's plate).
+  const ParamVector paper = PaperTruth();
+  for (int i = kPlateOffset; i < kNumParams; ++i) {
+    config.values[i] = o.truth[i] + (DefaultParamValues()[i] - paper[i]);
+  }
   config.uncertainty.u_robot_mm = o.robot_translation_mm;
   config.uncertainty.u_robot_deg = o.robot_rotation_deg;
   config.uncertainty.u_jitter_mm = o.robot_jitter_mm;

@@ -34,6 +34,8 @@ int RunSimulate(int argc, char** argv) {
              {"sigma-v", "PX", "detection noise on v (std)", ""},
              {"outliers", "FRACTION", "share of gross outliers (v moved by up to +-20 px)", "0"},
              {"dropouts", "FRACTION", "share of detections dropped", "0"},
+             {"plate-pose", "X,Y,Z,RX,RY,RZ",
+              "the plate's true pose base_from_plate (mm, deg; default: the paper's)", ""},
              {"threads", "N", "threads for the ray tracing (0: all cores)", "0"}});
   if (!args.Parse(argc, argv)) return 0;
   SimulationOptions o;
@@ -43,6 +45,11 @@ int RunSimulate(int argc, char** argv) {
     throw UsageError(std::string("--preset: ") + e.what());
   }
   o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  if (args.Has("plate-pose")) {
+    const std::vector<double> pose = ParseNumberList(args.Get("plate-pose"), "--plate-pose");
+    if (pose.size() != kPoseSize) throw UsageError("--plate-pose needs 6 numbers: x,y,z,rx,ry,rz");
+    for (int k = 0; k < kPoseSize; ++k) o.truth[kPlateOffset + k] = pose[k];
+  }
   o.profiles_per_scan = args.GetInt("profiles");
   if (o.profiles_per_scan < 2) throw UsageError("--profiles must be at least 2");
   // Keep the paper's 120 mm scan length at any density.

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "model/parameters.h"
 #include "solver/calibrate.h"
@@ -18,6 +19,7 @@ int RunCalibrate(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
 int RunBench(int argc, char** argv);
 int RunMonteCarloCommand(int argc, char** argv);
+int RunLocate(int argc, char** argv);
 int RunInitConfig(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 
@@ -26,6 +28,9 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& result, const 
 
 // Per-iteration progress line on stderr.
 void PrintProgress(const IterationRecord& r);
+
+// "1,2.5,-3" -> {1, 2.5, -3} (throws UsageError naming `flag`).
+std::vector<double> ParseNumberList(const std::string& text, const std::string& flag);
 
 // "16x8" -> dN 16, dM 8 (throws UsageError).
 ReductionOptions ParseReduction(const std::string& text);

@@ -1,7 +1,9 @@
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -50,6 +52,23 @@ void PrintProgress(const IterationRecord& r) {
   if (std::isfinite(r.dev_mm)) std::snprintf(dev, sizeof(dev), "%.5f mm", r.dev_mm);
   std::fprintf(stderr, "stage %d/%d  %s  iter %3d  cost %.6e  DEV %s  %.1f s\n", r.stage + 1,
                r.stages, surface, r.iteration, r.cost, dev, r.seconds);
+}
+
+std::vector<double> ParseNumberList(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    char* stop = nullptr;
+    const double v = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || !std::isfinite(v)) {
+      throw UsageError(flag + ": '" + item + "' is not a number (expected e.g. 1,2.5,-3)");
+    }
+    out.push_back(v);
+    start = end + 1;
+  }
+  return out;
 }
 
 ReductionOptions ParseReduction(const std::string& text) {
