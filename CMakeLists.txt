@@ -36,6 +36,7 @@ find_package(glog REQUIRED)
 find_package(gflags REQUIRED)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 
 # Revision recorded in every result file.
 execute_process(COMMAND git rev-parse --short=12 HEAD

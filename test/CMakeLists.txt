@@ -34,6 +34,10 @@ add_test(NAME defects_test
                  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/valid.scans.json
                  ${PROJECT_SOURCE_DIR}/examples/paper/config.json)
 
+# The HTML report, rendered in headless Chromium (scripts/install-deps.sh installs it).
+add_test(NAME report_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:lpcal>)
+
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lpcal>)
 
 if(LPCAL_BUILD_BENCHMARKS)

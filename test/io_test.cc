@@ -9,6 +9,7 @@
 
 #include "io/config_io.h"
 #include "io/input_error.h"
+#include "io/png_encode.h"
 #include "io/result_io.h"
 #include "io/scans_io.h"
 #include "io/sha256.h"
@@ -310,6 +311,37 @@ TEST(Sha256Test, FileDigestAndMissingFile) {
   }
   EXPECT_EQ(Sha256OfFile(path), Sha256Hex("abc"));
   EXPECT_THROW(Sha256OfFile(path + ".missing"), InputError);
+}
+
+}  // namespace
+}  // namespace lpcal
+
+namespace lpcal {
+namespace {
+
+// RFC 4648's test vectors.
+TEST(PngTest, Base64Vectors) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+}
+
+// The PNG signature and the IHDR chunk's size and colour type (RGBA, 8 bits), big-endian.
+TEST(PngTest, HeaderOfAnEncodedImage) {
+  std::vector<uint8_t> rgba(3 * 2 * 4, 128);
+  const std::string png = EncodePng(rgba, 3, 2);
+  ASSERT_GT(png.size(), 33u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(static_cast<uint8_t>(png[19]), 3);              // width
+  EXPECT_EQ(static_cast<uint8_t>(png[23]), 2);              // height
+  EXPECT_EQ(static_cast<uint8_t>(png[24]), 8);              // bit depth
+  EXPECT_EQ(static_cast<uint8_t>(png[25]), 6);              // RGBA
+  EXPECT_THROW(EncodePng(rgba, 4, 2), std::runtime_error);  // the buffer does not match
 }
 
 }  // namespace

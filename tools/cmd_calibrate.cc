@@ -25,6 +25,8 @@ int RunCalibrate(int argc, char** argv) {
        {"threads", "N", "threads (0: all cores; overrides the configuration)", ""},
        {"reduction", "NxM", "point-cloud reduction dN x dM (overrides the configuration)", ""},
        {"solver", "NAME", "lm or powell (the paper's method; overrides the configuration)", ""},
+       {"report", "FILE", "also the calibration report (HTML, as lpcal report)", ""},
+       {"ply", "FILE", "also the cloud in the plate frame coloured by deviation (.ply)", ""},
        {"quiet", "", "no per-iteration progress", ""}});
   if (!args.Parse(argc, argv)) return 0;
   const std::string scans_path = args.Required("scans");
@@ -33,6 +35,14 @@ int RunCalibrate(int argc, char** argv) {
   RefuseOverwrite(out_path, scans_path);
   RefuseOverwrite(out_path, config_path);
   if (args.Has("truth")) RefuseOverwrite(out_path, args.Get("truth"));
+  const std::string report_path = args.Has("report") ? args.Get("report") : "";
+  const std::string ply_path = args.Has("ply") ? args.Get("ply") : "";
+  for (const std::string& extra : {report_path, ply_path}) {
+    if (extra.empty()) continue;
+    if (extra == out_path) throw UsageError("--report and --ply must differ from --out");
+    RefuseOverwrite(extra, scans_path);
+    RefuseOverwrite(extra, config_path);
+  }
 
   CalibrationOptions options = ReadConfig(config_path);
   if (args.Has("threads")) options.lm.threads = args.GetInt("threads");
@@ -63,7 +73,8 @@ int RunCalibrate(int argc, char** argv) {
                  out_path.c_str());
     return kExitInterrupted;
   }
-  WriteJsonFile(ResultToJson(result, options, prov), out_path);
+  const nlohmann::ordered_json result_json = ResultToJson(result, options, prov);
+  WriteJsonFile(result_json, out_path);
 
   PrintParameterTable(stdout, result, has_truth ? &truth : nullptr);
   std::printf(
@@ -74,6 +85,11 @@ int RunCalibrate(int argc, char** argv) {
               result.seconds_total);
   for (const std::string& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("%s; wrote %s\n", result.converged ? "converged" : "NOT CONVERGED", out_path.c_str());
+  if (!report_path.empty() || !ply_path.empty()) {
+    WriteCalibrationReport(result_json, scans, result.values, options.plate,
+                           has_truth ? &truth : nullptr, out_path, scans_path, report_path,
+                           ply_path);
+  }
   return result.converged ? 0 : 1;
 }
 

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,14 @@ int RunReconstruct(int argc, char** argv);
 int RunBench(int argc, char** argv);
 int RunMonteCarloCommand(int argc, char** argv);
 int RunLocate(int argc, char** argv);
+int RunReport(int argc, char** argv);
+
+// The HTML report and/or the PLY coloured by deviation (either path may be empty).
+void WriteCalibrationReport(const nlohmann::ordered_json& result, const ScanSet& scans,
+                            const ParamVector& values, const PlateGeometry& plate,
+                            const ParamVector* truth, const std::string& result_path,
+                            const std::string& scans_path, const std::string& html_path,
+                            const std::string& ply_path);
 int RunInitConfig(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 

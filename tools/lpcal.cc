@@ -18,6 +18,7 @@ const char kUsage[] =
     "  simulate     simulate scans of the reference plate (the paper's set-up)\n"
     "  calibrate    calibrate intrinsics, hand-eye and plate pose from scans\n"
     "  locate       fit a plate's pose with a finished calibration (is the cell calibrated?)\n"
+    "  report       the calibration report (HTML) and the cloud coloured by deviation\n"
     "  reconstruct  apply a calibration: every detected point into a PLY cloud\n"
     "  bench        Powell (the paper's method) against LM, Figure 10; --single: time one run\n"
     "  montecarlo   check the reported uncertainty against many simulated calibrations\n"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     if (command == "calibrate") return lpcal::RunCalibrate(argc - 2, argv + 2);
     if (command == "reconstruct") return lpcal::RunReconstruct(argc - 2, argv + 2);
     if (command == "bench") return lpcal::RunBench(argc - 2, argv + 2);
+    if (command == "report") return lpcal::RunReport(argc - 2, argv + 2);
     if (command == "locate") return lpcal::RunLocate(argc - 2, argv + 2);
     if (command == "montecarlo") return lpcal::RunMonteCarloCommand(argc - 2, argv + 2);
     if (command == "init-config") return lpcal::RunInitConfig(argc - 2, argv + 2);

@@ -1,0 +1,494 @@
+#include "io/report_html.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include "io/atomic_file.h"
+#include "io/ply_writer.h"
+#include "io/png_encode.h"
+
+namespace lpcal {
+
+using ojson = nlohmann::ordered_json;
+
+namespace {
+
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Num(double v, const char* format = "%.6g") {
+  if (!std::isfinite(v)) return "&ndash;";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+double Get(const ojson& j, const char* key, double fallback = std::nan("")) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
+}
+
+// Diverging blue - white - red for t in [-1, 1].
+std::array<uint8_t, 3> Diverging(double t) {
+  t = std::clamp(t, -1.0, 1.0);
+  const double a = std::abs(t);
+  const double blue[3] = {33, 102, 172}, red[3] = {178, 24, 43}, white[3] = {247, 247, 247};
+  const double* end = t < 0 ? blue : red;
+  std::array<uint8_t, 3> c{};
+  for (int k = 0; k < 3; ++k) c[k] = static_cast<uint8_t>(white[k] + a * (end[k] - white[k]));
+  return c;
+}
+
+std::string Rgb(const std::array<uint8_t, 3>& c) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "rgb(%d,%d,%d)", c[0], c[1], c[2]);
+  return buf;
+}
+
+std::string PngImage(const std::vector<uint8_t>& rgba, int w, int h, const std::string& alt,
+                     int display_width) {
+  return "<img alt=\"" + Escape(alt) + "\" width=\"" + std::to_string(display_width) +
+         "\" src=\"data:image/png;base64," + Base64(EncodePng(rgba, w, h)) + "\">";
+}
+
+void Summary(std::ostringstream& h, const ojson& r, const ReportData& d) {
+  const bool converged = r["status"].value("converged", false);
+  h << "<section id=\"summary\"><h2>Summary</h2><p class=\"" << (converged ? "ok" : "bad") << "\">"
+    << (converged ? "Converged" : "NOT CONVERGED") << "</p><table>"
+    << "<tr><th>DEV (exact plate, eq. 12)</th><td>" << Num(Get(r, "dev_mm"), "%.5f")
+    << " mm</td></tr><tr><th>DEV at the initial values</th><td>"
+    << Num(Get(r, "dev_initial_mm"), "%.5f") << " mm</td></tr>";
+  if (r.contains("points")) {
+    const ojson& p = r["points"];
+    h << "<tr><th>points in the data / used / accepted / rejected</th><td>" << p.value("in_data", 0)
+      << " / " << p.value("used", 0) << " / " << p.value("accepted", 0) << " / "
+      << p.value("rejected", 0) << " (gate " << Num(Get(p, "gate_mm"), "%.3f") << " mm)</td></tr>";
+  }
+  h << "<tr><th>points shown here (all of the scans, accepted / beyond the gate)</th><td>"
+    << d.stats.points << " / " << d.stats.rejected << "</td></tr>";
+  if (r.contains("solver")) {
+    h << "<tr><th>solver</th><td>" << Escape(r["solver"].value("method", std::string())) << ", "
+      << r["solver"].value("iterations", 0) << " iterations</td></tr>";
+  }
+  h << "</table>";
+  const ojson& w = r["status"]["warnings"];
+  if (w.is_array() && !w.empty()) {
+    h << "<h3>Warnings</h3><ul class=\"warnings\">";
+    for (const auto& x : w) h << "<li>" << Escape(x.get<std::string>()) << "</li>";
+    h << "</ul>";
+  } else {
+    h << "<p>No warnings.</p>";
+  }
+  h << "</section>\n";
+}
+
+void Parameters(std::ostringstream& h, const ojson& r, const ParamVector* truth) {
+  const ojson& params = r["parameters"];
+  const ojson* u = r.contains("uncertainty") && r["uncertainty"].value("computed", false)
+                       ? &r["uncertainty"]
+                       : nullptr;
+  h << "<section id=\"parameters\"><h2>Parameters</h2>";
+  if (u) {
+    h << "<p>std: the " << Escape((*u).value("std_is", std::string()))
+      << " estimate (robot: the robot's stated accuracy u_robot " << Num(Get(*u, "u_robot_mm"))
+      << " mm, " << Num(Get(*u, "u_robot_deg")) << "&deg; per scan, jitter "
+      << Num(Get(*u, "u_jitter_mm"))
+      << " mm, counted; independent: every point an independent measurement).</p>";
+  }
+  h << "<table><tr><th>parameter</th><th>unit</th><th>initial</th><th>final</th><th>std</th>"
+       "<th>std robot</th><th>std independent</th><th>optimized</th>";
+  if (truth) h << "<th>truth</th><th>final &minus; truth</th><th>|error| / std</th>";
+  h << "</tr>";
+  for (int i = 0; i < kNumParams; ++i) {
+    const char* name = ParamName(i);
+    if (!params.contains(name)) continue;
+    const ojson& p = params[name];
+    const double value = Get(p, "value"), std = Get(p, "std");
+    auto est = [&](const char* key) {
+      return u && (*u)[key].contains(name) ? (*u)[key][name].get<double>() : std::nan("");
+    };
+    const bool free = p.value("optimized", false);
+    h << "<tr" << (free ? "" : " class=\"fixed\"") << "><td>" << name << "</td><td>"
+      << ParamTable()[i].unit << "</td><td>" << Num(Get(p, "initial"), "%.6f") << "</td><td>"
+      << Num(value, "%.6f") << "</td><td>" << Num(std, "%.3g") << "</td><td>"
+      << Num(est("std_robot"), "%.3g") << "</td><td>" << Num(est("std_independent"), "%.3g")
+      << "</td><td>" << (free ? "yes" : "fixed") << "</td>";
+    if (truth) {
+      const double e = value - (*truth)[i];
+      h << "<td>" << Num((*truth)[i], "%.6f") << "</td><td>" << Num(e, "%.3g") << "</td><td>"
+        << Num(std > 0 ? std::abs(e) / std : std::nan(""), "%.2f") << "</td>";
+    }
+    h << "</tr>";
+  }
+  h << "</table></section>\n";
+}
+
+void Histogram(std::ostringstream& h, const ReportData& d) {
+  const DeviationStats& s = d.stats;
+  h << "<section id=\"histogram\"><h2>Deviations</h2>";
+  if (s.counts.empty()) {
+    h << "<p>No accepted point.</p></section>\n";
+    return;
+  }
+  const int W = 640, H = 260, left = 50, bottom = 30;
+  const size_t peak = *std::max_element(s.counts.begin(), s.counts.end());
+  const double bw = static_cast<double>(W - left - 10) / s.counts.size();
+  h << "<p>" << s.points << " accepted points: mean " << Num(1000 * s.mean, "%.2f")
+    << " &micro;m, std " << Num(1000 * s.std, "%.2f") << " &micro;m, skewness "
+    << Num(s.skewness, "%.3f") << ", kurtosis " << Num(s.kurtosis, "%.3f")
+    << " (a Gaussian: 0 and 3).</p><svg width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 "
+    << W << " " << H << "\">";
+  for (size_t b = 0; b < s.counts.size(); ++b) {
+    const double hh =
+        (H - bottom - 10) * static_cast<double>(s.counts[b]) / std::max<size_t>(1, peak);
+    h << "<rect x=\"" << Num(left + b * bw, "%.2f") << "\" y=\"" << Num(H - bottom - hh, "%.2f")
+      << "\" width=\"" << Num(bw * 0.95, "%.2f") << "\" height=\"" << Num(hh, "%.2f")
+      << "\" fill=\"#4575b4\"/>";
+  }
+  // The Gaussian of the same mean, std and count.
+  h << "<polyline fill=\"none\" stroke=\"#d73027\" stroke-width=\"1.5\" points=\"";
+  for (size_t b = 0; b < s.counts.size(); ++b) {
+    const double x = s.bin_low + (b + 0.5) * s.bin_width;
+    const double z = (x - s.mean) / s.std;
+    const double expected = s.points * s.bin_width * std::exp(-0.5 * z * z) /
+                            (s.std * std::sqrt(2.0 * 3.14159265358979));
+    const double hh = (H - bottom - 10) * expected / std::max<size_t>(1, peak);
+    h << Num(left + (b + 0.5) * bw, "%.2f") << "," << Num(H - bottom - hh, "%.2f") << " ";
+  }
+  h << "\"/>";
+  for (int t = -4; t <= 4; ++t) {
+    const double x = left + (t + 4) / 8.0 * (W - left - 10);
+    h << "<text x=\"" << Num(x, "%.1f") << "\" y=\"" << H - 10
+      << "\" font-size=\"11\" text-anchor=\"middle\">" << Num(1000 * (s.mean + t * s.std), "%.0f")
+      << "</text>";
+  }
+  h << "<text x=\"" << W / 2 << "\" y=\"" << H << "\" font-size=\"11\" text-anchor=\"middle\">"
+    << "deviation e (&micro;m)</text></svg></section>\n";
+}
+
+void ColourBar(std::ostringstream& h, double scale_mm) {
+  h << "<svg width=\"460\" height=\"44\" viewBox=\"0 0 460 44\"><defs><linearGradient "
+       "id=\"dev\">";
+  for (int k = 0; k <= 10; ++k) {
+    h << "<stop offset=\"" << k * 10 << "%\" stop-color=\"" << Rgb(Diverging(k / 5.0 - 1.0))
+      << "\"/>";
+  }
+  h << "</linearGradient></defs><rect x=\"10\" y=\"4\" width=\"400\" height=\"16\" "
+       "fill=\"url(#dev)\" stroke=\"#888\"/>";
+  for (int k = 0; k <= 4; ++k) {
+    h << "<text x=\"" << 10 + k * 100 << "\" y=\"36\" font-size=\"11\" text-anchor=\"middle\">"
+      << Num(1000 * scale_mm * (k / 2.0 - 1.0), "%.0f") << "</text>";
+  }
+  h << "<text x=\"428\" y=\"36\" font-size=\"11\">&micro;m</text></svg>";
+}
+
+void DevMap(std::ostringstream& h, const ReportData& d) {
+  const DeviationMap& m = d.map;
+  const double scale = ColourScaleMm(d);
+  h << "<section id=\"deviation-map\"><h2>Deviation map</h2><p>Mean deviation per "
+    << Num(m.cell_mm) << " &times; " << Num(m.cell_mm) << " mm cell of the plate (" << m.nx
+    << " &times; " << m.ny << " cells from X_R = " << Num(m.x0) << ", Y_R = " << Num(m.y0)
+    << " mm; X_R to the right, Y_R up; grey: no point). "
+    << "Grooves that stand out mean a model error; a uniform speckle is noise.</p>";
+  if (m.nx > 0 && m.ny > 0) {
+    std::vector<uint8_t> rgba(static_cast<size_t>(m.nx) * m.ny * 4);
+    for (int iy = 0; iy < m.ny; ++iy) {
+      for (int ix = 0; ix < m.nx; ++ix) {
+        const double v = m.At(ix, iy);
+        uint8_t* px = &rgba[(static_cast<size_t>(m.ny - 1 - iy) * m.nx + ix) * 4];
+        if (std::isnan(v)) {
+          px[0] = px[1] = px[2] = 200;
+        } else {
+          const auto c = Diverging(v / scale);
+          px[0] = c[0];
+          px[1] = c[1];
+          px[2] = c[2];
+        }
+        px[3] = 255;
+      }
+    }
+    h << PngImage(rgba, m.nx, m.ny, "deviation map", std::min(960, 6 * m.nx)) << "<br>";
+    ColourBar(h, scale);
+  }
+  h << "</section>\n";
+}
+
+void TopView(std::ostringstream& h, const ReportData& d, const ojson& r) {
+  const DeviationMap& m = d.map;
+  const int px_per_mm = 4;
+  const int W = std::max(1, m.nx * static_cast<int>(m.cell_mm) * px_per_mm);
+  const int H = std::max(1, m.ny * static_cast<int>(m.cell_mm) * px_per_mm);
+  std::vector<uint8_t> rgba(static_cast<size_t>(W) * H * 4, 255);
+  int max_scan = 0;
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    const int x = static_cast<int>(std::floor((d.points[i].p[0] - m.x0) * px_per_mm));
+    const int y = static_cast<int>(std::floor((d.points[i].p[1] - m.y0) * px_per_mm));
+    if (x < 0 || y < 0 || x >= W || y >= H) continue;
+    const auto c = ScanColour(d.points[i].scan);
+    max_scan = std::max(max_scan, d.points[i].scan);
+    uint8_t* px = &rgba[(static_cast<size_t>(H - 1 - y) * W + x) * 4];
+    px[0] = c[0];
+    px[1] = c[1];
+    px[2] = c[2];
+  }
+  h << "<section id=\"top-view\"><h2>Measured cloud, from above</h2><p>Every point in the "
+       "plate frame {R}, coloured by scan, over the same area as the deviation map.</p>"
+    << PngImage(rgba, W, H, "top view coloured by scan", std::min(960, 6 * m.nx)) << "<p>";
+  (void)r;
+  for (int s = 0; s <= max_scan; ++s) {
+    h << "<span class=\"swatch\" style=\"background:" << Rgb(ScanColour(s)) << "\"></span>scan "
+      << s << " ";
+  }
+  h << "</p></section>\n";
+}
+
+void Convergence(std::ostringstream& h, const ojson& r) {
+  h << "<section id=\"convergence\"><h2>Convergence</h2>";
+  const ojson& hist = r.contains("history") ? r["history"] : ojson::array();
+  std::vector<double> y;
+  std::vector<int> stage;
+  bool use_dev = true;
+  for (const auto& it : hist) use_dev = use_dev && it["dev_mm"].is_number();
+  for (const auto& it : hist) {
+    y.push_back(use_dev ? it["dev_mm"].get<double>() : it.value("cost", 0.0));
+    stage.push_back(it.value("stage", 0));
+  }
+  if (y.size() < 2) {
+    h << "<p>Fewer than two iterations recorded.</p></section>\n";
+    return;
+  }
+  const int W = 640, H = 260, left = 60, bottom = 30;
+  double lo = 1e300, hi = -1e300;
+  for (double v : y) {
+    if (v > 0 && std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!(hi > lo)) hi = lo * 1.01 + 1e-12;
+  const double llo = std::log10(lo), lhi = std::log10(hi);
+  auto X = [&](size_t i) {
+    return left + (W - left - 10) * static_cast<double>(i) / (y.size() - 1);
+  };
+  auto Y = [&](double v) {
+    return 10 + (H - bottom - 10) * (lhi - std::log10(std::max(v, lo))) / (lhi - llo);
+  };
+  h << "<p>" << (use_dev ? "DEV (exact plate, over each stage's points)" : "Ceres cost")
+    << " after every iteration, log scale; dashed lines: stage boundaries (coarse, then "
+       "smooth stages of decreasing blend). The paper's Figure 11.</p><svg width=\""
+    << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H << "\">";
+  for (size_t i = 1; i < stage.size(); ++i) {
+    if (stage[i] != stage[i - 1]) {
+      h << "<line x1=\"" << Num(X(i), "%.1f") << "\" x2=\"" << Num(X(i), "%.1f")
+        << "\" y1=\"10\" y2=\"" << H - bottom << "\" stroke=\"#aaa\" stroke-dasharray=\"4\"/>";
+    }
+  }
+  h << "<polyline fill=\"none\" stroke=\"#1a9850\" stroke-width=\"2\" points=\"";
+  for (size_t i = 0; i < y.size(); ++i)
+    h << Num(X(i), "%.1f") << "," << Num(Y(y[i]), "%.1f") << " ";
+  h << "\"/><text x=\"5\" y=\"14\" font-size=\"11\">" << Num(hi, "%.4g")
+    << "</text><text x=\"5\" y=\"" << H - bottom << "\" font-size=\"11\">" << Num(lo, "%.4g")
+    << "</text><text x=\"" << W / 2 << "\" y=\"" << H - 8
+    << "\" font-size=\"11\" text-anchor=\"middle\">iteration (" << y.size()
+    << ")</text></svg></section>\n";
+}
+
+void Correlation(std::ostringstream& h, const ojson& r) {
+  h << "<section id=\"correlation\"><h2>Correlation of the parameters</h2>";
+  if (!r.contains("uncertainty") || !r["uncertainty"].value("computed", false)) {
+    h << "<p>No covariance in this result.</p></section>\n";
+    return;
+  }
+  const ojson& u = r["uncertainty"];
+  const ojson& names = u["parameters"];
+  const ojson& c = u["correlation"];
+  const int n = static_cast<int>(names.size()), cell = 26, left = 60, top = 60;
+  const int W = left + n * cell + 10, H = top + n * cell + 10;
+  h << "<p>From the " << Escape(u.value("std_is", std::string()))
+    << " covariance; red +1, blue &minus;1 (the paper's Figure 12).</p><svg width=\"" << W
+    << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H << "\">";
+  for (int a = 0; a < n; ++a) {
+    const std::string name = names[a].get<std::string>();
+    h << "<text x=\"" << left - 4 << "\" y=\"" << top + a * cell + cell * 0.65
+      << "\" font-size=\"10\" text-anchor=\"end\">" << Escape(name) << "</text>";
+    h << "<text x=\"" << left + a * cell + cell / 2 << "\" y=\"" << top - 6
+      << "\" font-size=\"10\" text-anchor=\"start\" transform=\"rotate(-60 "
+      << left + a * cell + cell / 2 << " " << top - 6 << ")\">" << Escape(name) << "</text>";
+    for (int b = 0; b < n; ++b) {
+      const double rho = c[a][b].is_number() ? c[a][b].get<double>() : 0.0;
+      h << "<rect x=\"" << left + b * cell << "\" y=\"" << top + a * cell << "\" width=\"" << cell
+        << "\" height=\"" << cell << "\" fill=\"" << Rgb(Diverging(rho)) << "\"><title>"
+        << Escape(name) << " / " << Escape(names[b].get<std::string>()) << ": " << Num(rho, "%.3f")
+        << "</title></rect>";
+    }
+  }
+  h << "</svg></section>\n";
+}
+
+void Gum(std::ostringstream& h, const ojson& r) {
+  h << "<section id=\"gum\"><h2>Uncertainty budget of a measured point (GUM)</h2>";
+  if (!r.contains("gum_budget") || !r["gum_budget"].value("computed", false)) {
+    h << "<p>No budget in this result.</p></section>\n";
+    return;
+  }
+  const ojson& g = r["gum_budget"];
+  const ojson& ref = g["reference"];
+  h << "<p>At the image centre (u " << Num(Get(ref, "u_px")) << ", v " << Num(Get(ref, "v_px"))
+    << " px) of scan " << ref.value("scan_index", 0) << ", profile " << ref.value("profile", 0)
+    << ". u_U " << Num(Get(g, "u_u_px"), "%.3f") << " px, u_V " << Num(Get(g, "u_v_px"), "%.3f")
+    << " px"
+    << (g.value("u_v_from_data", false) ? " (from the data: the flat top, " +
+                                              std::to_string(g.value("u_v_points", 0)) + " points)"
+                                        : " (set)")
+    << "; robot " << Num(Get(g, "u_robot_mm")) << " mm, " << Num(Get(g, "u_robot_deg"))
+    << "&deg;, jitter " << Num(Get(g, "u_jitter_mm")) << " mm; transformation from the "
+    << Escape(g.value("covariance_estimate", std::string()))
+    << " covariance. Standard uncertainties in mm (the paper's Table 4).</p>";
+  h << "<table><tr><th>contribution</th><th>X_R</th><th>Y_R</th><th>Z_R</th><th>Euclidean</th></"
+       "tr>";
+  for (const char* row : {"detection", "robot", "transformation", "combined"}) {
+    const ojson& v = g["budget_mm"][row];
+    h << "<tr><td>" << row << "</td><td>" << Num(Get(v, "X"), "%.4f") << "</td><td>"
+      << Num(Get(v, "Y"), "%.4f") << "</td><td>" << Num(Get(v, "Z"), "%.4f") << "</td><td>"
+      << Num(Get(v, "euclidean"), "%.4f") << "</td></tr>";
+  }
+  h << "</table><h3>Sensitivity coefficients (Table A2)</h3><table><tr><th>of</th><th>dX_R</th>"
+       "<th>dY_R</th><th>dZ_R</th></tr>";
+  for (auto it = g["sensitivity_mm_per_unit"].begin(); it != g["sensitivity_mm_per_unit"].end();
+       ++it) {
+    h << "<tr><td>" << Escape(it.key()) << "</td>";
+    for (int a = 0; a < 3; ++a) h << "<td>" << Num((*it)[a].get<double>(), "%.4g") << "</td>";
+    h << "</tr>";
+  }
+  h << "</table></section>\n";
+}
+
+void Identifiability(std::ostringstream& h, const ojson& r) {
+  h << "<section id=\"identifiability\"><h2>Identifiability</h2>";
+  if (!r.contains("uncertainty") || !r["uncertainty"].contains("identifiability")) {
+    h << "<p>Not analysed in this result.</p></section>\n";
+    return;
+  }
+  const ojson& id = r["uncertainty"]["identifiability"];
+  const ojson& weak = id["weak_directions"];
+  if (weak.empty()) {
+    h << "<p>Every free parameter is determined by the data: no weak direction (singular "
+         "values of the Jacobian with unit columns all above "
+      << Num(Get(r["configuration"]["uncertainty"], "weak_threshold")) << " of the largest).</p>";
+  } else {
+    h << "<p class=\"bad\">The data cannot tell some parameters apart:</p><ul>";
+    for (const auto& d : weak) {
+      h << "<li>" << (d.value("null", false) ? "unobservable" : "nearly unobservable")
+        << " (relative singular value " << Num(Get(d, "relative_singular_value"), "%.2g") << "): ";
+      bool first = true;
+      for (auto it = d["parameters"].begin(); it != d["parameters"].end(); ++it) {
+        h << (first ? "" : ", ") << Escape(it.key()) << " " << Num(it->get<double>(), "%+.2f");
+        first = false;
+      }
+      if (d["fix"].is_string())
+        h << " &mdash; <b>fix " << Escape(d["fix"].get<std::string>()) << "</b>";
+      h << "</li>";
+    }
+    h << "</ul>";
+  }
+  const ojson& pairs = id["correlated_pairs"];
+  h << "<p>" << pairs.size() << " pairs with |correlation| above "
+    << Num(Get(id, "correlation_threshold")) << (pairs.empty() ? "." : ":") << "</p>";
+  if (!pairs.empty()) {
+    h << "<table><tr><th>a</th><th>b</th><th>correlation</th></tr>";
+    for (const auto& p : pairs) {
+      h << "<tr><td>" << Escape(p["a"].get<std::string>()) << "</td><td>"
+        << Escape(p["b"].get<std::string>()) << "</td><td>" << Num(Get(p, "rho"), "%.4f")
+        << "</td></tr>";
+    }
+    h << "</table>";
+  }
+  h << "</section>\n";
+}
+
+}  // namespace
+
+double ColourScaleMm(const ReportData& data) { return std::max(1e-3, 3.0 * data.stats.std); }
+
+std::string ReportHtml(const ReportInputs& in) {
+  const ojson& r = *in.result;
+  const ReportData& d = *in.data;
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>lpcal "
+       "calibration report</title><style>"
+       "body{font-family:sans-serif;margin:2em;max-width:1100px;color:#222}"
+       "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px "
+       "8px;text-align:right}th{background:#f0f0f0}td:first-child{text-align:left}"
+       "tr.fixed{color:#888}.ok{color:#1a7f37;font-weight:bold}.bad{color:#b42318;"
+       "font-weight:bold}.swatch{display:inline-block;width:12px;height:12px;margin:0 4px 0 "
+       "10px;vertical-align:middle}section{margin-bottom:2em}ul.warnings li{color:#b42318}"
+       "</style></head><body>\n<h1>lpcal calibration report</h1><p>Result "
+    << Escape(in.result_path) << ", scans " << Escape(in.scans_path);
+  if (r.contains("provenance")) {
+    const ojson& p = r["provenance"];
+    h << "; lpcal " << Escape(p.value("lpcal_version", std::string())) << " ("
+      << Escape(p.value("git_revision", std::string())) << ")";
+  }
+  h << ".</p>\n";
+  Summary(h, r, d);
+  Parameters(h, r, in.truth);
+  Histogram(h, d);
+  DevMap(h, d);
+  TopView(h, d, r);
+  Convergence(h, r);
+  Correlation(h, r);
+  Gum(h, r);
+  Identifiability(h, r);
+  h << "</body></html>\n";
+  return h.str();
+}
+
+void WriteReportHtml(const ReportInputs& inputs, const std::string& path) {
+  const std::string html = ReportHtml(inputs);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << html; });
+}
+
+void WriteDeviationPly(const ReportData& data, const std::string& path) {
+  const double scale = ColourScaleMm(data);
+  std::vector<PlyPoint> ply;
+  ply.reserve(data.points.size());
+  for (size_t i = 0; i < data.points.size(); ++i) {
+    const auto& p = data.points[i];
+    const auto c = data.accepted[i] ? Diverging(data.deviation[i] / scale)
+                                    : std::array<uint8_t, 3>{0, 0, 0};  // beyond the gate
+    ply.push_back({static_cast<float>(p.p[0]), static_cast<float>(p.p[1]),
+                   static_cast<float>(p.p[2]), c[0], c[1], c[2],
+                   static_cast<uint8_t>(p.scan & 0xff)});
+  }
+  char comment[160];
+  std::snprintf(comment, sizeof(comment),
+                "lpcal report: plate frame, mm; colour = deviation, blue -%.1f um .. red +%.1f "
+                "um, black beyond the gate",
+                1000 * scale, 1000 * scale);
+  WritePly(ply, path, comment);
+}
+
+}  // namespace lpcal

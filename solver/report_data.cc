@@ -1,0 +1,98 @@
+#include "solver/report_data.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lpcal {
+
+ReportData BuildReportData(const ScanSet& scans, const ParamVector& values,
+                           const PlateGeometry& plate, double gate_mm, double cell_mm, int bins) {
+  CHECK_GT(cell_mm, 0.0);
+  CHECK_GE(bins, 3);
+  ReportData d;
+  d.points = Reconstruct(scans, values, Frame::kPlate);
+  d.deviation.resize(d.points.size());
+  d.accepted.resize(d.points.size());
+  const bool gated = std::isfinite(gate_mm) && gate_mm > 0.0;
+  double s1 = 0.0;
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    const auto& p = d.points[i].p;
+    const double e = ExactPlateHeight(plate, p[0], p[1]) - p[2];
+    d.deviation[i] = static_cast<float>(e);
+    d.accepted[i] = std::isfinite(e) && (!gated || std::abs(e) < gate_mm);
+    if (d.accepted[i]) {
+      ++d.stats.points;
+      s1 += e;
+    } else {
+      ++d.stats.rejected;
+    }
+  }
+  DeviationStats& st = d.stats;
+  if (st.points == 0) return d;
+  const double n = static_cast<double>(st.points);
+  st.mean = s1 / n;
+  double m2 = 0.0, m3 = 0.0, m4 = 0.0;
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    if (!d.accepted[i]) continue;
+    const double c = d.deviation[i] - st.mean;
+    const double c2 = c * c;
+    m2 += c2;
+    m3 += c2 * c;
+    m4 += c2 * c2;
+  }
+  m2 /= n;
+  m3 /= n;
+  m4 /= n;
+  st.std = std::sqrt(m2);
+  st.skewness = m2 > 0.0 ? m3 / std::pow(m2, 1.5) : 0.0;
+  st.kurtosis = m2 > 0.0 ? m4 / (m2 * m2) : 0.0;
+  const double half = 4.0 * std::max(st.std, 1e-9);
+  st.bin_low = st.mean - half;
+  st.bin_width = 2.0 * half / bins;
+  st.counts.assign(bins, 0);
+  // The map: cells over the footprint.
+  DeviationMap& m = d.map;
+  m.cell_mm = cell_mm;
+  // Over the part of the footprint the accepted points cover, whole cells from the plate's
+  // centre (so that a cell's edges fall on whole millimetres of {R}).
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    const auto& p = d.points[i].p;
+    if (!d.accepted[i] || !plate.Contains(p[0], p[1])) continue;
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  }
+  if (hi[0] < lo[0]) {  // no accepted point on the footprint: the whole footprint
+    lo[0] = -0.5 * plate.length_x;
+    hi[0] = 0.5 * plate.length_x;
+    lo[1] = -0.5 * plate.width_y;
+    hi[1] = 0.5 * plate.width_y;
+  }
+  m.x0 = std::floor(lo[0] / cell_mm) * cell_mm;
+  m.y0 = std::floor(lo[1] / cell_mm) * cell_mm;
+  m.nx = std::max(1, static_cast<int>(std::ceil((hi[0] - m.x0) / cell_mm)));
+  m.ny = std::max(1, static_cast<int>(std::ceil((hi[1] - m.y0) / cell_mm)));
+  std::vector<double> sum(static_cast<size_t>(m.nx) * m.ny, 0.0);
+  std::vector<uint32_t> count(sum.size(), 0);
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    if (!d.accepted[i]) continue;
+    const double e = d.deviation[i];
+    const int b = static_cast<int>(std::floor((e - st.bin_low) / st.bin_width));
+    ++st.counts[std::clamp(b, 0, bins - 1)];
+    const int ix = static_cast<int>(std::floor((d.points[i].p[0] - m.x0) / cell_mm));
+    const int iy = static_cast<int>(std::floor((d.points[i].p[1] - m.y0) / cell_mm));
+    if (ix < 0 || iy < 0 || ix >= m.nx || iy >= m.ny) continue;
+    const size_t k = static_cast<size_t>(iy) * m.nx + ix;
+    sum[k] += e;
+    ++count[k];
+  }
+  m.mean.resize(sum.size());
+  for (size_t k = 0; k < sum.size(); ++k) m.mean[k] = count[k] ? sum[k] / count[k] : std::nan("");
+  return d;
+}
+
+}  // namespace lpcal

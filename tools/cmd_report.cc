@@ -1,0 +1,81 @@
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "io/config_io.h"
+#include "io/input_error.h"
+#include "io/report_html.h"
+#include "io/scans_io.h"
+#include "solver/report_data.h"
+#include "tools/args.h"
+#include "tools/commands.h"
+
+namespace lpcal {
+
+void WriteCalibrationReport(const nlohmann::ordered_json& result, const ScanSet& scans,
+                            const ParamVector& values, const PlateGeometry& plate,
+                            const ParamVector* truth, const std::string& result_path,
+                            const std::string& scans_path, const std::string& html_path,
+                            const std::string& ply_path) {
+  double gate = std::nan("");
+  if (result.contains("points") && result["points"]["gate_mm"].is_number()) {
+    gate = result["points"]["gate_mm"].get<double>();
+  }
+  const ReportData data = BuildReportData(scans, values, plate, gate);
+  ReportInputs in;
+  in.result = &result;
+  in.data = &data;
+  in.truth = truth;
+  in.result_path = result_path;
+  in.scans_path = scans_path;
+  if (!html_path.empty()) {
+    WriteReportHtml(in, html_path);
+    std::printf("wrote the report %s\n", html_path.c_str());
+  }
+  if (!ply_path.empty()) {
+    WriteDeviationPly(data, ply_path);
+    std::printf("wrote %zu points coloured by deviation to %s\n", data.points.size(),
+                ply_path.c_str());
+  }
+}
+
+int RunReport(int argc, char** argv) {
+  Args args("report",
+            "Writes the calibration report: one self-contained HTML file (parameters with\n"
+            "their uncertainty, the deviations' histogram with skewness and kurtosis, the\n"
+            "deviation map, the cloud from above, convergence, correlations, the GUM budget,\n"
+            "identifiability) that opens in any browser without a network; and, with --ply,\n"
+            "the cloud in the plate frame coloured by deviation.",
+            {{"result", "FILE", "calibration result (lpcal-result/1)", ""},
+             {"scans", "FILE", "the scans it was calibrated from (lpcal-scans/1)", ""},
+             {"out", "FILE", "report (.html)", ""},
+             {"ply", "FILE", "also the cloud coloured by deviation (.ply)", ""},
+             {"truth", "FILE", "true parameters, shown beside the result (simulations)", ""}});
+  if (!args.Parse(argc, argv)) return 0;
+  const std::string result_path = args.Required("result");
+  const std::string scans_path = args.Required("scans");
+  const std::string out_path = args.Required("out");
+  const std::string ply_path = args.Has("ply") ? args.Get("ply") : "";
+  for (const std::string& out : {out_path, ply_path}) {
+    if (out.empty()) continue;
+    RefuseOverwrite(out, result_path);
+    RefuseOverwrite(out, scans_path);
+    if (args.Has("truth")) RefuseOverwrite(out, args.Get("truth"));
+  }
+  const nlohmann::ordered_json result = ReadJsonFile(result_path);
+  if (!result.is_object() || result.value("format", std::string()) != kResultFormat) {
+    throw InputError(
+        result_path, "format",
+        std::string("a report needs a calibration result (\"") + kResultFormat + "\")");
+  }
+  const CalibrationOptions options = ParseConfig(result, result_path, /*require_free=*/false);
+  ParamVector truth{};
+  if (args.Has("truth")) truth = ReadParameterValues(args.Get("truth"));
+  const ScanSet scans = ReadScans(scans_path);
+  WriteCalibrationReport(result, scans, options.values, options.plate,
+                         args.Has("truth") ? &truth : nullptr, result_path, scans_path, out_path,
+                         ply_path);
+  return 0;
+}
+
+}  // namespace lpcal
