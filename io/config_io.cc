@@ -280,20 +280,26 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
 
 ojson ParseJsonText(std::istream& in, const std::string& name) {
   // The parser callback sees every object's keys: a key given twice would otherwise be
-  // resolved silently (nlohmann keeps one), so it is an error naming the object.
+  // resolved silently (nlohmann keeps one), so it is an error naming the object. Each frame
+  // keeps only its own key or index; a place is spelled out only for a message.
   struct Frame {
     bool object;
-    std::string place;  // the dotted path of this value
-    std::string key;    // the key being read (objects)
-    size_t index = 0;   // the element count (arrays)
+    std::string key;   // the key being read (objects)
+    size_t index = 0;  // the element count (arrays)
     std::set<std::string> keys;
   };
   std::vector<Frame> stack;
-  auto child_place = [&stack]() -> std::string {
-    if (stack.empty()) return "";
-    const Frame& top = stack.back();
-    if (!top.object) return top.place + "[" + std::to_string(top.index) + "]";
-    return top.place.empty() ? top.key : top.place + "." + top.key;
+  auto place_of = [&stack](size_t depth) {  // the path of the value frame `depth` holds
+    std::string p;
+    for (size_t i = 0; i < depth; ++i) {
+      const Frame& f = stack[i];
+      if (f.object) {
+        p += (p.empty() ? "" : ".") + f.key;
+      } else {
+        p += "[" + std::to_string(f.index) + "]";
+      }
+    }
+    return p;
   };
   auto count_value = [&stack]() {
     if (!stack.empty() && !stack.back().object) ++stack.back().index;
@@ -302,16 +308,19 @@ ojson ParseJsonText(std::istream& in, const std::string& name) {
                                                 ojson& parsed) {
     switch (event) {
       case ojson::parse_event_t::object_start:
-      case ojson::parse_event_t::array_start: {
-        Frame f{event == ojson::parse_event_t::object_start, child_place(), "", 0, {}};
-        stack.push_back(std::move(f));
+      case ojson::parse_event_t::array_start:
+        if (stack.size() >= kMaxJsonDepth) {
+          throw InputError(name, place_of(stack.size()),
+                           "JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                               " levels: this is not an lpcal file");
+        }
+        stack.push_back(Frame{event == ojson::parse_event_t::object_start, "", 0, {}});
         break;
-      }
       case ojson::parse_event_t::key: {
         const std::string k = parsed.get<std::string>();
         Frame& top = stack.back();
         if (!top.keys.insert(k).second) {
-          throw InputError(name, top.place, "key \"" + k + "\" appears twice");
+          throw InputError(name, place_of(stack.size() - 1), "key \"" + k + "\" appears twice");
         }
         top.key = k;
         break;
@@ -341,6 +350,7 @@ ojson ParseJsonText(const std::string& text, const std::string& name) {
 }
 
 ojson ReadJsonFile(const std::string& path) {
+  RefuseFolder(path);
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");

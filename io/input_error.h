@@ -3,6 +3,8 @@
 #ifndef LPCAL_IO_INPUT_ERROR_H_
 #define LPCAL_IO_INPUT_ERROR_H_
 
+#include <sys/stat.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +28,14 @@ class InputError : public std::runtime_error {
   std::string file_, place_, what_;
 };
 
+// No lpcal file nests JSON deeper than a few levels; deeper input is refused before it can
+// cost memory or stack.
+constexpr size_t kMaxJsonDepth = 64;
+
+// Refuses a path that names a folder (which opens, but reads as an empty or failing stream).
+// Throws InputError.
+void RefuseFolder(const std::string& path);
+
 // nlohmann::json's exception text without its "[json.exception.parse_error.101] " tag:
 // "parse error at line 1, column 5: ..." or "number overflow parsing '1e999'".
 template <typename JsonException>
@@ -36,6 +46,13 @@ std::string JsonErrorText(const JsonException& e) {
     what = what.substr(tag_end + 2);
   if (e.id == 406) what += " (numbers must fit a double)";
   return what;
+}
+
+inline void RefuseFolder(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw InputError(path, "", "is a folder, not a file");
+  }
 }
 
 }  // namespace lpcal

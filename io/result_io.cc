@@ -163,6 +163,11 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
   j["points"] = {{"in_data", r.points_in_data},        {"used", r.points_used},
                  {"accepted", r.points_accepted},      {"rejected", r.points_rejected},
                  {"gate_mm", NumberOrNull(r.gate_mm)}, {"profiles_used", r.profiles_used}};
+  j["deviations"] = {{"over", "the points used that the final gate accepts"},
+                     {"mean_mm", NumberOrNull(r.final_dev.mean_mm)},
+                     {"std_mm", NumberOrNull(r.final_dev.std_mm)},
+                     {"skewness", NumberOrNull(r.final_dev.skewness)},
+                     {"kurtosis", NumberOrNull(r.final_dev.kurtosis)}};
   ojson stages = ojson::array();
   for (const StageRecord& s : r.stages) {
     stages.push_back({{"blend_mm", s.blend_mm},

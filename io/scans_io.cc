@@ -80,6 +80,7 @@ class ScansSax : public nlohmann::json_sax<json> {
   bool binary(binary_t&) override { return Scalar(Kind::kBool, 0.0, nullptr); }
 
   bool start_object(std::size_t) override {
+    if (stack_.size() >= kMaxJsonDepth) return TooDeep();
     if (stack_.empty()) {
       stack_.push_back({Ctx::kRoot, "", 0, {}});
       return true;
@@ -115,6 +116,7 @@ class ScansSax : public nlohmann::json_sax<json> {
   }
 
   bool start_array(std::size_t) override {
+    if (stack_.size() >= kMaxJsonDepth) return TooDeep();
     if (stack_.empty()) return Fail("", "the file must hold a JSON object, found an array");
     Frame& top = stack_.back();
     Ctx next = Ctx::kSkip;
@@ -315,6 +317,11 @@ class ScansSax : public nlohmann::json_sax<json> {
     return false;
   }
 
+  bool TooDeep() {
+    return Fail(Here(), "JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                            " levels: this is not an lpcal-scans/1 file");
+  }
+
   std::string name_;
   std::vector<Frame> stack_;
 };
@@ -461,6 +468,7 @@ void AppendDouble(std::string* s, double v, int precision) {
 }  // namespace
 
 ScanSet ReadScans(const std::string& path) {
+  RefuseFolder(path);
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f)
     throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");

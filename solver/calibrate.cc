@@ -334,6 +334,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
   result.values = cp.values();
   result.dev_mm = dev.dev_mm;
   result.gate_mm = dev.gate_mm;
+  result.final_dev = dev;
   result.points_accepted = dev.accepted;
   result.points_rejected = dev.rejected;
   bool dev_ok = std::isfinite(dev.dev_mm) && dev.dev_mm <= options.dev_max_mm;

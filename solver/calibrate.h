@@ -22,6 +22,7 @@
 #include "model/scan_set.h"
 #include "solver/calibration_options.h"
 #include "solver/covariance.h"
+#include "solver/deviation.h"
 #include "solver/gum_budget.h"
 #include "solver/identifiability.h"
 #include "solver/observations.h"
@@ -99,6 +100,7 @@ struct CalibrationResult {
   double dev_mm = 0.0;          // exact plate, gated, final
   double dev_initial_mm = 0.0;  // the same at the initial values
   double gate_mm = 0.0;
+  DevSummary final_dev;  // the final exact-plate DEV with the moments of its deviations
   size_t points_in_data = 0;
   size_t points_used = 0;      // after clipping and reduction
   size_t points_accepted = 0;  // by the final gate

@@ -24,6 +24,8 @@ struct DevSummary {
   double gate_mm = 0.0;  // the final threshold
   size_t accepted = 0;
   size_t rejected = 0;
+  // Moments of the accepted deviations: the paper's Gaussian check (skewness 0, kurtosis 3).
+  double mean_mm = 0.0, std_mm = 0.0, skewness = 0.0, kurtosis = 0.0;
 };
 
 DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate);

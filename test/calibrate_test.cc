@@ -201,5 +201,19 @@ TEST(CalibrateTest, FarOffStartEndsNotConverged) {
       << (r.warnings.empty() ? "" : r.warnings[0]);
 }
 
+// The moments of the accepted deviations, by hand: {-1, 0, 1, 2} (and 9 beyond the gate):
+// mean 0.5, m2 = 1.25, m3 = 0 (symmetric), m4 = 2.5625, kurtosis 2.5625 / 1.5625 = 1.64.
+TEST(DeviationTest, MomentsOfTheAcceptedPoints) {
+  GateOptions gate;
+  gate.max_dz_mm = 5.0;
+  gate.max_dzf = 100.0;
+  const DevSummary d = GatedDev({-1.0, 0.0, 1.0, 2.0, 9.0}, gate);
+  ASSERT_EQ(d.accepted, 4u);
+  EXPECT_NEAR(d.mean_mm, 0.5, 1e-15);
+  EXPECT_NEAR(d.std_mm, std::sqrt(1.25), 1e-15);
+  EXPECT_NEAR(d.skewness, 0.0, 1e-15);
+  EXPECT_NEAR(d.kurtosis, 1.64, 1e-14);
+}
+
 }  // namespace
 }  // namespace lpcal

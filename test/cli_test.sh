@@ -96,6 +96,17 @@ expect_msg "not valid JSON" "truncated"
 expect_exit 2 "overwrite input" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" --out "$WORK/scans.json"
 expect_msg "refusing to write" "overwrite input"
 ls "$WORK" | grep -q tmp- && fail "a temporary file was left behind"
+mkdir -p "$WORK/a-folder"
+expect_exit 2 "folder as scans" "$LPCAL" calibrate --scans "$WORK/a-folder" --config "$WORK/config.json" --out "$WORK/r6.json"
+expect_msg "a-folder: is a folder, not a file" "folder as scans"
+expect_exit 2 "folder as config" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/a-folder" --out "$WORK/r6.json"
+expect_msg "a-folder: is a folder, not a file" "folder as config"
+expect_exit 2 "missing scans file" "$LPCAL" calibrate --scans "$WORK/nope.json" --config "$WORK/config.json" --out "$WORK/r6.json"
+expect_msg "nope.json: cannot be opened (No such file or directory)" "missing scans file"
+[ ! -e "$WORK/r6.json" ] || fail "an output was written for a folder or a missing file"
+# simulate makes its output folder.
+expect_exit 0 "simulate into a new folder" "$LPCAL" simulate --preset detection-only --profiles 3 --out-dir "$WORK/new/deeper"
+[ -s "$WORK/new/deeper/scans.json" ] || fail "simulate did not create --out-dir"
 
 # Not converged: DEV_max far below what the data allow -> exit 1 with the service warning.
 sed 's/"dev_max_mm": 0.11/"dev_max_mm": 0.001/' "$WORK/config.json" > "$WORK/strict.json"

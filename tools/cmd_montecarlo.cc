@@ -90,6 +90,11 @@ int RunMonteCarloCommand(int argc, char** argv) {
                 ParamTable()[p.param].unit, p.mean, p.spread, p.std_robot, p.std_robot / p.spread,
                 p.std_independent, p.std_independent / p.spread, 100.0 * p.within_3_std);
   }
+  if (o.mode == "starts") {
+    std::printf(
+        "(mode starts: one data set, so the spread is the solver's dependence on its start, "
+        "not the parameters' uncertainty; the ratios say how small it is beside the std)\n");
+  }
   std::printf("wrote %s\n", out_path.c_str());
   return report.converged == o.runs ? 0 : 1;
 }

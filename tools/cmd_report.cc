@@ -22,6 +22,11 @@ void WriteCalibrationReport(const nlohmann::ordered_json& result, const ScanSet&
     gate = result["points"]["gate_mm"].get<double>();
   }
   const ReportData data = BuildReportData(scans, values, plate, gate);
+  const DeviationStats& st = data.stats;
+  std::printf(
+      "deviations: %zu accepted, %zu beyond the gate; mean %.5f mm, std %.5f mm, skewness %.3f, "
+      "kurtosis %.3f\n",
+      st.points, st.rejected, st.mean, st.std, st.skewness, st.kurtosis);
   ReportInputs in;
   in.result = &result;
   in.data = &data;

@@ -2,7 +2,9 @@
 //
 // Property: any byte string either parses into a ScanSet or throws InputError; nothing else
 // (no crash, no other exception, no sanitizer report). A set that parses is written back and
-// read again, and must come back identical (the writer's output is always readable).
+// read again, and must come back the same: ids, poses and detections exactly, v to the
+// writer's 6 decimals (docs/formats.md).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -14,7 +16,12 @@
 
 namespace {
 
-bool SameValue(double a, double b) { return a == b || (a != a && b != b); }  // NaN = no point
+// NaN = no point; v is written with 6 decimals: within half a unit of the last, plus the
+// rounding of a double of that magnitude.
+bool SameValue(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  return std::abs(a - b) <= 5e-7 + 1e-15 * std::abs(a);
+}
 
 bool Same(const lpcal::ScanSet& a, const lpcal::ScanSet& b) {
   if (a.width != b.width || a.height != b.height || a.scans.size() != b.scans.size()) return false;
