@@ -236,7 +236,7 @@ void DevMap(std::ostringstream& h, const ReportData& d) {
   h << "</section>\n";
 }
 
-void TopView(std::ostringstream& h, const ReportData& d, const ojson& r) {
+void TopView(std::ostringstream& h, const ReportData& d) {
   const DeviationMap& m = d.map;
   const int px_per_mm = 4;
   const int W = std::max(1, m.nx * static_cast<int>(m.cell_mm) * px_per_mm);
@@ -257,7 +257,6 @@ void TopView(std::ostringstream& h, const ReportData& d, const ojson& r) {
   h << "<section id=\"top-view\"><h2>Measured cloud, from above</h2><p>Every point in the "
        "plate frame {R}, coloured by scan, over the same area as the deviation map.</p>"
     << PngImage(rgba, W, H, "top view coloured by scan", std::min(960, 6 * m.nx)) << "<p>";
-  (void)r;
   for (int s = 0; s <= max_scan; ++s) {
     h << "<span class=\"swatch\" style=\"background:" << Rgb(ScanColour(s)) << "\"></span>scan "
       << s << " ";
@@ -457,7 +456,7 @@ std::string ReportHtml(const ReportInputs& in) {
   Parameters(h, r, in.truth);
   Histogram(h, d);
   DevMap(h, d);
-  TopView(h, d, r);
+  TopView(h, d);
   Convergence(h, r);
   Correlation(h, r);
   Gum(h, r);

@@ -138,12 +138,13 @@ struct UncertaintyOptions {
   // Singular values of the Jacobian with unit columns (solver/covariance.h) below
   // svd_threshold times the largest are treated as zero in the pseudo-inverse (their
   // directions reported as unobservable); below weak_threshold times the largest a direction
-  // is reported as nearly unobservable. 5e-3, measured on the paper's set-up (simulated, 15
-  // scans): with every parameter free its three weakest directions are 0 (theta with the
-  // hand-eye rotation), 2e-6 (cV, Z_SZ, alpha) and 4e-3 (cU, X_SZ, Y_SZ), the next 1.2e-2;
-  // with the paper's fixed set the weakest is 1.7e-2.
+  // is reported as nearly unobservable. 7e-3, from the paper's set-up (simulated, 15 scans):
+  // with every parameter free its three weakest directions are 0 (theta with the hand-eye
+  // rotation), 2e-6 to 6e-5 (cV, Z_SZ, alpha) and 4.0e-3 to 4.1e-3 (cU, X_SZ, Y_SZ), the next
+  // 1.2e-2 (40 profiles per scan) to 1.7e-2 (full density); with the paper's fixed set the
+  // weakest is 1.7e-2. 7e-3 is the geometric middle of 4.1e-3 and 1.2e-2.
   double svd_threshold = 1e-8;
-  double weak_threshold = 5e-3;
+  double weak_threshold = 7e-3;
   double correlation_threshold = 0.95;  // |rho| above: reported as a correlated pair
   // Detection uncertainties for the GUM budget (px); < 0: u_V from the data (section 5.4),
   // u_U the paper's 0.58 px.
