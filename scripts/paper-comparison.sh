@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Produces every figure of docs/paper-comparison.md: the paper's scenarios
 # (examples/paper/scenarios/) on full-density simulations of its set-up, with the paper's
-# robot (preset paper) and a CNC (preset cnc). About 25 minutes on 2 cores.
+# robot (preset paper) and a CNC (preset cnc). About 45 minutes on 2 cores.
 #   bash scripts/paper-comparison.sh [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
