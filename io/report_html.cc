@@ -74,7 +74,7 @@ std::string PngImage(const std::vector<uint8_t>& rgba, int w, int h, const std::
          "\" src=\"data:image/png;base64," + Base64(EncodePng(rgba, w, h)) + "\">";
 }
 
-void Summary(std::ostringstream& h, const ojson& r, const ReportData& d) {
+void Summary(std::ostringstream& h, ojson& r, const ReportData& d) {
   const bool converged = r["status"].value("converged", false);
   h << "<section id=\"summary\"><h2>Summary</h2><p class=\"" << (converged ? "ok" : "bad") << "\">"
     << (converged ? "Converged" : "NOT CONVERGED") << "</p><table>"
@@ -82,7 +82,7 @@ void Summary(std::ostringstream& h, const ojson& r, const ReportData& d) {
     << " mm</td></tr><tr><th>DEV at the initial values</th><td>"
     << Num(Get(r, "dev_initial_mm"), "%.5f") << " mm</td></tr>";
   if (r.contains("points")) {
-    const ojson& p = r["points"];
+    ojson& p = r["points"];
     h << "<tr><th>points in the data / used / accepted / rejected</th><td>" << p.value("in_data", 0)
       << " / " << p.value("used", 0) << " / " << p.value("accepted", 0) << " / "
       << p.value("rejected", 0) << " (gate " << Num(Get(p, "gate_mm"), "%.3f") << " mm)</td></tr>";
@@ -94,10 +94,10 @@ void Summary(std::ostringstream& h, const ojson& r, const ReportData& d) {
       << r["solver"].value("iterations", 0) << " iterations</td></tr>";
   }
   h << "</table>";
-  const ojson& w = r["status"]["warnings"];
+  ojson& w = r["status"]["warnings"];
   if (w.is_array() && !w.empty()) {
     h << "<h3>Warnings</h3><ul class=\"warnings\">";
-    for (const auto& x : w) h << "<li>" << Escape(x.get<std::string>()) << "</li>";
+    for (auto& x : w) h << "<li>" << Escape(x.get<std::string>()) << "</li>";
     h << "</ul>";
   } else {
     h << "<p>No warnings.</p>";
@@ -105,11 +105,11 @@ void Summary(std::ostringstream& h, const ojson& r, const ReportData& d) {
   h << "</section>\n";
 }
 
-void Parameters(std::ostringstream& h, const ojson& r, const ParamVector* truth) {
-  const ojson& params = r["parameters"];
-  const ojson* u = r.contains("uncertainty") && r["uncertainty"].value("computed", false)
-                       ? &r["uncertainty"]
-                       : nullptr;
+void Parameters(std::ostringstream& h, ojson& r, const ParamVector* truth) {
+  ojson& params = r["parameters"];
+  ojson* u = r.contains("uncertainty") && r["uncertainty"].value("computed", false)
+                 ? &r["uncertainty"]
+                 : nullptr;
   h << "<section id=\"parameters\"><h2>Parameters</h2>";
   if (u) {
     h << "<p>std: the " << Escape((*u).value("std_is", std::string()))
@@ -125,10 +125,12 @@ void Parameters(std::ostringstream& h, const ojson& r, const ParamVector* truth)
   for (int i = 0; i < kNumParams; ++i) {
     const char* name = ParamName(i);
     if (!params.contains(name)) continue;
-    const ojson& p = params[name];
+    ojson& p = params[name];
     const double value = Get(p, "value"), std = Get(p, "std");
     auto est = [&](const char* key) {
-      return u && (*u)[key].contains(name) ? (*u)[key][name].get<double>() : std::nan("");
+      return u && (*u)[key].contains(name) && (*u)[key][name].is_number()
+                 ? (*u)[key][name].get<double>()
+                 : std::nan("");
     };
     const bool free = p.value("optimized", false);
     h << "<tr" << (free ? "" : " class=\"fixed\"") << "><td>" << name << "</td><td>"
@@ -264,14 +266,15 @@ void TopView(std::ostringstream& h, const ReportData& d) {
   h << "</p></section>\n";
 }
 
-void Convergence(std::ostringstream& h, const ojson& r) {
+void Convergence(std::ostringstream& h, ojson& r) {
   h << "<section id=\"convergence\"><h2>Convergence</h2>";
-  const ojson& hist = r.contains("history") ? r["history"] : ojson::array();
+  if (!r.contains("history")) r["history"] = ojson::array();
+  ojson& hist = r["history"];
   std::vector<double> y;
   std::vector<int> stage;
   bool use_dev = true;
-  for (const auto& it : hist) use_dev = use_dev && it["dev_mm"].is_number();
-  for (const auto& it : hist) {
+  for (auto& it : hist) use_dev = use_dev && it["dev_mm"].is_number();
+  for (auto& it : hist) {
     y.push_back(use_dev ? it["dev_mm"].get<double>() : it.value("cost", 0.0));
     stage.push_back(it.value("stage", 0));
   }
@@ -315,15 +318,15 @@ void Convergence(std::ostringstream& h, const ojson& r) {
     << ")</text></svg></section>\n";
 }
 
-void Correlation(std::ostringstream& h, const ojson& r) {
+void Correlation(std::ostringstream& h, ojson& r) {
   h << "<section id=\"correlation\"><h2>Correlation of the parameters</h2>";
   if (!r.contains("uncertainty") || !r["uncertainty"].value("computed", false)) {
     h << "<p>No covariance in this result.</p></section>\n";
     return;
   }
-  const ojson& u = r["uncertainty"];
-  const ojson& names = u["parameters"];
-  const ojson& c = u["correlation"];
+  ojson& u = r["uncertainty"];
+  ojson& names = u["parameters"];
+  ojson& c = u["correlation"];
   const int n = static_cast<int>(names.size()), cell = 26, left = 60, top = 60;
   const int W = left + n * cell + 10, H = top + n * cell + 10;
   h << "<p>From the " << Escape(u.value("std_is", std::string()))
@@ -347,14 +350,14 @@ void Correlation(std::ostringstream& h, const ojson& r) {
   h << "</svg></section>\n";
 }
 
-void Gum(std::ostringstream& h, const ojson& r) {
+void Gum(std::ostringstream& h, ojson& r) {
   h << "<section id=\"gum\"><h2>Uncertainty budget of a measured point (GUM)</h2>";
   if (!r.contains("gum_budget") || !r["gum_budget"].value("computed", false)) {
     h << "<p>No budget in this result.</p></section>\n";
     return;
   }
-  const ojson& g = r["gum_budget"];
-  const ojson& ref = g["reference"];
+  ojson& g = r["gum_budget"];
+  ojson& ref = g["reference"];
   h << "<p>At the image centre (u " << Num(Get(ref, "u_px")) << ", v " << Num(Get(ref, "v_px"))
     << " px) of scan " << ref.value("scan_index", 0) << ", profile " << ref.value("profile", 0)
     << ". u_U " << Num(Get(g, "u_u_px"), "%.3f") << " px, u_V " << Num(Get(g, "u_v_px"), "%.3f")
@@ -369,7 +372,7 @@ void Gum(std::ostringstream& h, const ojson& r) {
   h << "<table><tr><th>contribution</th><th>X_R</th><th>Y_R</th><th>Z_R</th><th>Euclidean</th></"
        "tr>";
   for (const char* row : {"detection", "robot", "transformation", "combined"}) {
-    const ojson& v = g["budget_mm"][row];
+    ojson& v = g["budget_mm"][row];
     h << "<tr><td>" << row << "</td><td>" << Num(Get(v, "X"), "%.4f") << "</td><td>"
       << Num(Get(v, "Y"), "%.4f") << "</td><td>" << Num(Get(v, "Z"), "%.4f") << "</td><td>"
       << Num(Get(v, "euclidean"), "%.4f") << "</td></tr>";
@@ -385,21 +388,21 @@ void Gum(std::ostringstream& h, const ojson& r) {
   h << "</table></section>\n";
 }
 
-void Identifiability(std::ostringstream& h, const ojson& r) {
+void Identifiability(std::ostringstream& h, ojson& r) {
   h << "<section id=\"identifiability\"><h2>Identifiability</h2>";
   if (!r.contains("uncertainty") || !r["uncertainty"].contains("identifiability")) {
     h << "<p>Not analysed in this result.</p></section>\n";
     return;
   }
-  const ojson& id = r["uncertainty"]["identifiability"];
-  const ojson& weak = id["weak_directions"];
+  ojson& id = r["uncertainty"]["identifiability"];
+  ojson& weak = id["weak_directions"];
   if (weak.empty()) {
     h << "<p>Every free parameter is determined by the data: no weak direction (singular "
          "values of the Jacobian with unit columns all above "
       << Num(Get(r["configuration"]["uncertainty"], "weak_threshold")) << " of the largest).</p>";
   } else {
     h << "<p class=\"bad\">The data cannot tell some parameters apart:</p><ul>";
-    for (const auto& d : weak) {
+    for (auto& d : weak) {
       h << "<li>" << (d.value("null", false) ? "unobservable" : "nearly unobservable")
         << " (relative singular value " << Num(Get(d, "relative_singular_value"), "%.2g") << "): ";
       bool first = true;
@@ -413,12 +416,12 @@ void Identifiability(std::ostringstream& h, const ojson& r) {
     }
     h << "</ul>";
   }
-  const ojson& pairs = id["correlated_pairs"];
+  ojson& pairs = id["correlated_pairs"];
   h << "<p>" << pairs.size() << " pairs with |correlation| above "
     << Num(Get(id, "correlation_threshold")) << (pairs.empty() ? "." : ":") << "</p>";
   if (!pairs.empty()) {
     h << "<table><tr><th>a</th><th>b</th><th>correlation</th></tr>";
-    for (const auto& p : pairs) {
+    for (auto& p : pairs) {
       h << "<tr><td>" << Escape(p["a"].get<std::string>()) << "</td><td>"
         << Escape(p["b"].get<std::string>()) << "</td><td>" << Num(Get(p, "rho"), "%.4f")
         << "</td></tr>";
@@ -433,7 +436,10 @@ void Identifiability(std::ostringstream& h, const ojson& r) {
 double ColourScaleMm(const ReportData& data) { return std::max(1e-3, 3.0 * data.stats.std); }
 
 std::string ReportHtml(const ReportInputs& in) {
-  const ojson& r = *in.result;
+  // A copy: operator[] on it inserts null for a missing key (defined; a const object would be
+  // undefined behaviour), and reading a number from that null throws json's type_error, which
+  // the tool turns into a message naming the file.
+  ojson r = *in.result;
   const ReportData& d = *in.data;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>lpcal "
@@ -447,7 +453,7 @@ std::string ReportHtml(const ReportInputs& in) {
        "</style></head><body>\n<h1>lpcal calibration report</h1><p>Result "
     << Escape(in.result_path) << ", scans " << Escape(in.scans_path);
   if (r.contains("provenance")) {
-    const ojson& p = r["provenance"];
+    ojson& p = r["provenance"];
     h << "; lpcal " << Escape(p.value("lpcal_version", std::string())) << " ("
       << Escape(p.value("git_revision", std::string())) << ")";
   }

@@ -57,9 +57,14 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   ojson names = ojson::array();
   for (int i : c.params) names.push_back(ParamName(i));
   ojson std_ind = ojson::object(), std_rob = ojson::object();
+  ojson undetermined = ojson::array();
   for (size_t a = 0; a < c.params.size(); ++a) {
-    std_ind[ParamName(c.params[a])] = std::sqrt(std::max(0.0, c.independent(a, a)));
-    std_rob[ParamName(c.params[a])] = std::sqrt(std::max(0.0, c.robot(a, a)));
+    const bool u = c.undetermined[a];
+    if (u) undetermined.push_back(ParamName(c.params[a]));
+    std_ind[ParamName(c.params[a])] =
+        u ? ojson(nullptr) : ojson(std::sqrt(std::max(0.0, c.independent(a, a))));
+    std_rob[ParamName(c.params[a])] =
+        u ? ojson(nullptr) : ojson(std::sqrt(std::max(0.0, c.robot(a, a))));
   }
   j["std_is"] = c.estimate;
   j["u_robot_mm"] = o.u_robot_mm;
@@ -71,6 +76,7 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   j["residual_std_mm"] = std::sqrt(c.s2_mm2);
   j["detection_std_mm"] = std::sqrt(c.sigma2_mm2);
   j["parameters"] = names;
+  j["undetermined"] = undetermined;  // they carry a null direction: no std
   j["std_independent"] = std_ind;
   j["std_robot"] = std_rob;
   j["covariance"] = Matrix(c.Chosen());

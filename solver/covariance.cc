@@ -164,12 +164,17 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   }
   const double s_max = c.normalized_singular_values[0];
   Eigen::MatrixXd Hn_pinv = Eigen::MatrixXd::Zero(p, p);
+  c.undetermined.assign(p, false);
   for (int k = 0; k < p; ++k) {
     const double s = c.normalized_singular_values[k];
     if (s_max > 0.0 && s >= options.svd_threshold * s_max) {
       ++c.rank;
       Hn_pinv.noalias() +=
           c.singular_vectors.col(k) * c.singular_vectors.col(k).transpose() / (s * s);
+    } else {
+      for (int a = 0; a < p; ++a) {
+        if (std::abs(c.singular_vectors(a, k)) >= kDirectionComponent) c.undetermined[a] = true;
+      }
     }
   }
   const Eigen::MatrixXd H_pinv = n.asDiagonal() * Hn_pinv * n.asDiagonal();
@@ -200,7 +205,9 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
 double CovarianceEstimate::Std(int param) const {
   if (!computed) return std::nan("");
   for (size_t a = 0; a < params.size(); ++a) {
-    if (params[a] == param) return std::sqrt(std::max(0.0, Chosen()(a, a)));
+    if (params[a] == param) {
+      return undetermined[a] ? std::nan("") : std::sqrt(std::max(0.0, Chosen()(a, a)));
+    }
   }
   return std::nan("");
 }

@@ -43,6 +43,10 @@
 
 namespace lpcal {
 
+// A parameter whose component in a right singular vector reaches this carries that direction
+// (identifiability.h lists them; a null direction leaves their std undetermined).
+constexpr double kDirectionComponent = 0.1;
+
 // The accumulated second moments, over all kNumParams columns (parameter units).
 struct InformationSums {
   Eigen::MatrixXd H;       // J^T J                    (kNumParams^2)
@@ -65,10 +69,13 @@ struct CovarianceEstimate {
   Eigen::VectorXd singular_values;             // of J_x (weighted), descending
   Eigen::VectorXd normalized_singular_values;  // of J_n (unit columns), descending
   Eigen::MatrixXd singular_vectors;            // columns: J_n's right singular vectors
+  // Per free parameter: it carries a null direction, so the data do not determine it and
+  // Std() is NaN (the matrices keep the pseudo-inverse's minimum-norm values).
+  std::vector<bool> undetermined;
   std::vector<std::string> warnings;
 
   const Eigen::MatrixXd& Chosen() const { return estimate == "robot" ? robot : independent; }
-  // The std of parameter i (NaN if i is not free or not computed).
+  // The std of parameter i (NaN if i is not free, not computed or undetermined).
   double Std(int param) const;
   Eigen::MatrixXd Correlation() const;
 };

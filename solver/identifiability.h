@@ -6,7 +6,8 @@
 //   null direction:   s_k < svd_threshold * s_1   (left out of the covariance)
 //   weak direction:   s_k < weak_threshold * s_1  (the parameters along v_k can trade against
 //                     each other with almost no change of the residuals)
-//   the parameters of a direction: those with |v_k,i| >= kDirectionComponent, largest first
+//   the parameters of a direction: those with |v_k,i| >= kDirectionComponent (covariance.h),
+//                     largest first
 //   correlated pair:  |rho_ab| > correlation_threshold in the chosen covariance
 //
 // For each weak direction one parameter is recommended to be fixed: the first of that
@@ -24,8 +25,6 @@
 #include "solver/covariance.h"
 
 namespace lpcal {
-
-constexpr double kDirectionComponent = 0.1;
 
 struct WeakDirection {
   double singular_value = 0.0;

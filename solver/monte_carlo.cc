@@ -87,6 +87,7 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
     }
     if (c.computed) {
       for (size_t a = 0; a < c.params.size(); ++a) {
+        if (c.undetermined[a]) continue;  // NaN: the data do not determine it
         run.std_robot[c.params[a]] = std::sqrt(std::max(0.0, c.robot(a, a)));
         run.std_independent[c.params[a]] = std::sqrt(std::max(0.0, c.independent(a, a)));
       }

@@ -218,8 +218,12 @@ TEST(IdentifiabilityTest, ThetaWithHandEyeRotationIsNamed) {
   EXPECT_EQ(d.recommend_fix, kTheta);
   ASSERT_FALSE(id.recommend_fix.empty());
   EXPECT_EQ(id.recommend_fix.front(), kTheta);
-  // The rank drops by one and theta's direction is out of the covariance.
+  // The rank drops by one and theta's direction is out of the covariance; theta has no std
+  // (not a misleadingly small one), nor the hand-eye rotations that share the direction.
   EXPECT_EQ(r.covariance.rank, static_cast<int>(r.covariance.params.size()) - 1);
+  EXPECT_TRUE(std::isnan(r.covariance.Std(kTheta)));
+  for (const auto& [param, v] : d.components) EXPECT_TRUE(std::isnan(r.covariance.Std(param)));
+  EXPECT_FALSE(std::isnan(r.covariance.Std(kF)));
 }
 
 // The paper's set (theta, cU, cV, k2, dU, dV fixed): no weak direction.

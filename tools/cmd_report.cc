@@ -34,7 +34,14 @@ void WriteCalibrationReport(const nlohmann::ordered_json& result, const ScanSet&
   in.result_path = result_path;
   in.scans_path = scans_path;
   if (!html_path.empty()) {
-    WriteReportHtml(in, html_path);
+    try {
+      WriteReportHtml(in, html_path);
+    } catch (const nlohmann::json::exception& e) {
+      // A result written by another program (or edited) may lack a section or a number.
+      throw InputError(
+          result_path, "",
+          std::string("is not a complete lpcal-result/1 for a report: ") + JsonErrorText(e));
+    }
     std::printf("wrote the report %s\n", html_path.c_str());
   }
   if (!ply_path.empty()) {
@@ -72,6 +79,17 @@ int RunReport(int argc, char** argv) {
     throw InputError(
         result_path, "format",
         std::string("a report needs a calibration result (\"") + kResultFormat + "\")");
+  }
+  // The contract's status, which the report states first: never "no warnings" for a file
+  // that does not say.
+  const auto& status = result.contains("status") ? result["status"] : nlohmann::ordered_json();
+  if (!status.is_object() || !status.contains("converged") || !status["converged"].is_boolean() ||
+      !status.contains("warnings") || !status["warnings"].is_array()) {
+    throw InputError(result_path, "status",
+                     "must hold \"converged\" (true or false) and \"warnings\" (an array)");
+  }
+  for (const auto& w : status["warnings"]) {
+    if (!w.is_string()) throw InputError(result_path, "status.warnings", "must hold strings");
   }
   const CalibrationOptions options = ParseConfig(result, result_path, /*require_free=*/false);
   ParamVector truth{};
