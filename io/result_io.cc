@@ -23,7 +23,8 @@ ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullpt
 
 namespace {
 
-// The contract's parameters object: every parameter's value, std (not estimated yet),
+// The contract's parameters object: every parameter's value, std (from `covariance`: null
+// for a fixed or undetermined parameter, or without one),
 // optimized flag and unit, plus its initial value when given.
 ojson ParametersJson(const ParamVector& values, const ParamFlags& optimized,
                      const ParamVector* initial, const CovarianceEstimate* covariance = nullptr) {
