@@ -96,7 +96,10 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
       o->values[i] = r.Number(p, place);
       continue;
     }
-    r.ExpectObject(p, place);
+    if (!p.is_object()) {
+      r.Fail(place, "must be a number or an object {\"value\": ..., \"optimize\": ...}, is " +
+                        TypeName(p));
+    }
     if (is_result) {
       r.KnownKeys(p, place,
                   {"value", "std", "optimized", "optimize", "initial", "unit", "weight", "ri",
