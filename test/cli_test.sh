@@ -22,6 +22,7 @@ expect_exit 0 "calibrate" "$LPCAL" calibrate --scans "$WORK/scans.json" --config
 grep -q '"format": "lpcal-result/1"' "$WORK/result.json" || fail "result format"
 grep -q '"converged": true' "$WORK/result.json" || fail "result not converged"
 grep -q "final-truth" "$WORK/out" || fail "calibrate did not print the truth column"
+grep -Eq '^f +mm +[0-9.]+ +[0-9.]+ +[0-9.e-]+ ' "$WORK/out" || fail "calibrate did not print f's std"
 grep -q "stage 1/" "$WORK/err" || fail "no progress on stderr"
 expect_exit 0 "reconstruct" "$LPCAL" reconstruct --scans "$WORK/scans.json" \
   --calibration "$WORK/result.json" --out "$WORK/cloud.ply"

@@ -32,7 +32,8 @@ void WriteCalibrationReport(const nlohmann::ordered_json& result, const ScanSet&
 int RunInitConfig(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 
-// The parameter table: name, unit, initial, final, [truth, final - truth], free or fixed.
+// The parameter table: name, unit, initial, final, std (the result's estimate), [truth,
+// final - truth], free or fixed.
 void PrintParameterTable(std::FILE* out, const CalibrationResult& result, const ParamVector* truth);
 
 // Per-iteration progress line on stderr.

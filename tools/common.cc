@@ -20,12 +20,18 @@ const char* LpcalVersionString() {
 }
 
 void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const ParamVector* truth) {
-  std::fprintf(out, "%-7s %-4s %14s %14s", "param", "unit", "initial", "final");
+  std::fprintf(out, "%-7s %-4s %14s %14s %10s", "param", "unit", "initial", "final", "std");
   if (truth) std::fprintf(out, " %14s %12s", "truth", "final-truth");
   std::fprintf(out, "\n");
   for (int i = 0; i < kNumParams; ++i) {
     std::fprintf(out, "%-7s %-4s %14.6f %14.6f", ParamName(i), ParamTable()[i].unit, r.initial[i],
                  r.values[i]);
+    const double std = r.covariance.Std(i);  // the result's estimate (uncertainty.std_is)
+    if (std::isfinite(std)) {
+      std::fprintf(out, " %10.3g", std);
+    } else {
+      std::fprintf(out, " %10s", r.optimized[i] ? "-" : "");
+    }
     if (truth) {
       std::fprintf(out, " %14.6f %12.6f", (*truth)[i], r.values[i] - (*truth)[i]);
     }
