@@ -60,12 +60,9 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   ojson std_ind = ojson::object(), std_rob = ojson::object();
   ojson undetermined = ojson::array();
   for (size_t a = 0; a < c.params.size(); ++a) {
-    const bool u = c.undetermined[a];
-    if (u) undetermined.push_back(ParamName(c.params[a]));
-    std_ind[ParamName(c.params[a])] =
-        u ? ojson(nullptr) : ojson(std::sqrt(std::max(0.0, c.independent(a, a))));
-    std_rob[ParamName(c.params[a])] =
-        u ? ojson(nullptr) : ojson(std::sqrt(std::max(0.0, c.robot(a, a))));
+    if (c.undetermined[a]) undetermined.push_back(ParamName(c.params[a]));
+    std_ind[ParamName(c.params[a])] = NumberOrNull(c.StdAt(c.independent, a));
+    std_rob[ParamName(c.params[a])] = NumberOrNull(c.StdAt(c.robot, a));
   }
   j["std_is"] = c.estimate;
   j["u_robot_mm"] = o.u_robot_mm;
@@ -82,13 +79,11 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   j["std_robot"] = std_rob;
   j["covariance"] = Matrix(c.Chosen());
   j["correlation"] = Matrix(c.Correlation());
-  ojson sv = ojson::array();
-  for (int k = 0; k < c.singular_values.size(); ++k) sv.push_back(c.singular_values[k]);
-  j["singular_values_weighted"] = sv;
-  ojson nsv = ojson::array();
-  for (int k = 0; k < c.normalized_singular_values.size(); ++k)
-    nsv.push_back(c.normalized_singular_values[k]);
-  j["singular_values_normalized"] = nsv;
+  j["singular_values_weighted"] = std::vector<double>(
+      c.singular_values.data(), c.singular_values.data() + c.singular_values.size());
+  j["singular_values_normalized"] = std::vector<double>(
+      c.normalized_singular_values.data(),
+      c.normalized_singular_values.data() + c.normalized_singular_values.size());
   const Identifiability& id = r.identifiability;
   ojson weak = ojson::array();
   for (const WeakDirection& d : id.weak) {

@@ -127,6 +127,7 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   }
   const int p = static_cast<int>(c.params.size());
   c.points = sums.points;
+  c.information = sums.H;
   if (p == 0 || sums.points <= static_cast<size_t>(p)) {
     c.warnings.push_back("no covariance: " + std::to_string(sums.points) + " points for " +
                          std::to_string(p) + " free parameters");
@@ -205,11 +206,13 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
 double CovarianceEstimate::Std(int param) const {
   if (!computed) return std::nan("");
   for (size_t a = 0; a < params.size(); ++a) {
-    if (params[a] == param) {
-      return undetermined[a] ? std::nan("") : std::sqrt(std::max(0.0, Chosen()(a, a)));
-    }
+    if (params[a] == param) return StdAt(Chosen(), a);
   }
   return std::nan("");
+}
+
+double CovarianceEstimate::StdAt(const Eigen::MatrixXd& m, size_t a) const {
+  return undetermined[a] ? std::nan("") : std::sqrt(std::max(0.0, m(a, a)));
 }
 
 Eigen::MatrixXd CovarianceEstimate::Correlation() const {

@@ -72,11 +72,17 @@ struct CovarianceEstimate {
   // Per free parameter: it carries a null direction, so the data do not determine it and
   // Std() is NaN (the matrices keep the pseudo-inverse's minimum-norm values).
   std::vector<bool> undetermined;
+  // J^T J over every parameter, free or not (kNumParams^2): what a fit holding some of them
+  // needs to carry their uncertainty over (solver/locate.h).
+  Eigen::MatrixXd information;
   std::vector<std::string> warnings;
 
   const Eigen::MatrixXd& Chosen() const { return estimate == "robot" ? robot : independent; }
   // The std of parameter i (NaN if i is not free, not computed or undetermined).
   double Std(int param) const;
+  // The root of m(a, a) for the a-th free parameter of m = independent, robot or Chosen()
+  // (NaN if undetermined).
+  double StdAt(const Eigen::MatrixXd& m, size_t a) const;
   Eigen::MatrixXd Correlation() const;
 };
 

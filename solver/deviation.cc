@@ -107,24 +107,40 @@ DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gat
     threshold = std::min(gate.max_dz_mm, gate.max_dzf * out.dev_mm);
   }
   if (out.accepted > 0) {
-    double s1 = 0.0;
-    for (double e : residuals) s1 += std::abs(e) < out.gate_mm ? e : 0.0;
-    const double n = static_cast<double>(out.accepted);
-    out.mean_mm = s1 / n;
-    double m2 = 0.0, m3 = 0.0, m4 = 0.0;
-    for (double e : residuals) {
-      if (!(std::abs(e) < out.gate_mm)) continue;
-      const double c = e - out.mean_mm, c2 = c * c;
-      m2 += c2;
-      m3 += c2 * c;
-      m4 += c2 * c2;
-    }
-    m2 /= n;
-    out.std_mm = std::sqrt(m2);
-    out.skewness = m2 > 0.0 ? (m3 / n) / std::pow(m2, 1.5) : 0.0;
-    out.kurtosis = m2 > 0.0 ? (m4 / n) / (m2 * m2) : 0.0;
+    const Moments m = MomentsWithin(residuals, out.gate_mm);
+    out.mean_mm = m.mean;
+    out.std_mm = m.std;
+    out.skewness = m.skewness;
+    out.kurtosis = m.kurtosis;
   }
   return out;
+}
+
+Moments MomentsWithin(const std::vector<double>& e, double gate) {
+  Moments m;
+  double s1 = 0.0;
+  for (double x : e) {
+    if (std::abs(x) < gate) {
+      s1 += x;
+      ++m.count;
+    }
+  }
+  if (m.count == 0) return m;
+  const double n = static_cast<double>(m.count);
+  m.mean = s1 / n;
+  double m2 = 0.0, m3 = 0.0, m4 = 0.0;
+  for (double x : e) {
+    if (!(std::abs(x) < gate)) continue;
+    const double c = x - m.mean, c2 = c * c;
+    m2 += c2;
+    m3 += c2 * c;
+    m4 += c2 * c2;
+  }
+  m2 /= n;
+  m.std = std::sqrt(m2);
+  m.skewness = m2 > 0.0 ? (m3 / n) / std::pow(m2, 1.5) : 0.0;
+  m.kurtosis = m2 > 0.0 ? (m4 / n) / (m2 * m2) : 0.0;
+  return m;
 }
 
 DevSummary ExactDev(const Observations& obs, const ParamVector& params,

@@ -30,6 +30,14 @@ struct DevSummary {
 
 DevSummary GatedDev(const std::vector<double>& residuals, const GateOptions& gate);
 
+// The moments of the deviations with |e| < gate (NaN never counts; gate = infinity: every
+// finite one): mean, std (population), skewness m3 / m2^1.5, kurtosis m4 / m2^2.
+struct Moments {
+  size_t count = 0;
+  double mean = 0.0, std = 0.0, skewness = 0.0, kurtosis = 0.0;
+};
+Moments MomentsWithin(const std::vector<double>& e, double gate);
+
 // Sum of e_i^2 and count over the points with |e_i| < threshold (on `surface`, the exact
 // plate unless told): the paper's merit under a fixed gate, as Powell's method evaluates it.
 // Summed per profile, then in profile order, so the same for any thread count.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "model/transform_chain.h"
 #include "solver/deviation.h"
@@ -12,10 +13,14 @@ namespace lpcal {
 
 namespace {
 
-// u_V from the data: residuals in pixels of v on the flat top, in the columns within
-// `half_band` of the image centre.
+constexpr size_t kMinFlatPoints = 1000;
+
+// u_V from the data: residuals in pixels of v on the flat top, from the columns within a
+// quarter of the width of the image centre (the central half), or from every column when
+// those hold fewer than kMinFlatPoints (the paper's plan has the central groove under the
+// image centre). One pass over the points.
 double DetectionVFromData(const Observations& obs, const ParamVector& values,
-                          const PlateGeometry& plate, int width, double half_band, size_t* used) {
+                          const PlateGeometry& plate, int width, size_t* used) {
   using J1 = ceres::Jet<double, 1>;
   using J2 = ceres::Jet<double, 2>;
   J1 intr[kNumIntrinsics], he[kPoseSize], pl[kPoseSize];
@@ -25,10 +30,10 @@ double DetectionVFromData(const Observations& obs, const ParamVector& values,
     pl[i] = J1(values[kPlateOffset + i]);
   }
   const double centre = 0.5 * (width - 1);
-  std::vector<double> px;
+  const double half_band = 0.25 * width;
+  std::vector<double> central, all;
   for (const ProfileObservation& po : obs.profiles) {
     for (uint32_t i = po.begin; i < po.end; ++i) {
-      if (std::abs(obs.u[i] - centre) > half_band) continue;
       J1 p[3];
       PlatePointFromPixel(intr, he, pl, po.base_from_flange, J1(obs.u[i]), J1(obs.v[i], 0), p);
       if (!plate.Contains(p[0].a, p[1].a)) continue;
@@ -36,14 +41,14 @@ double DetectionVFromData(const Observations& obs, const ParamVector& values,
       if (h.v[0] != 0.0 || h.v[1] != 0.0) continue;  // a groove's wall or floor
       const J1 e = J1(h.a) - p[2];
       if (!(std::abs(e.v[0]) > 0.0)) continue;
-      px.push_back(e.a / e.v[0]);
+      all.push_back(e.a / e.v[0]);
+      if (std::abs(obs.u[i] - centre) <= half_band) central.push_back(all.back());
     }
   }
+  std::vector<double>& px = central.size() >= kMinFlatPoints ? central : all;
   *used = px.size();
-  return RobustSigma(px);
+  return RobustSigma(std::move(px));
 }
-
-constexpr size_t kMinFlatPoints = 1000;
 
 }  // namespace
 
@@ -95,14 +100,7 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
     g.u_v_px = uo.u_v_px;
   } else {
     g.u_v_from_data = true;
-    // The central half of the columns; the scans may look at a groove there (the paper's
-    // plan has the central groove under the image centre), then every column.
-    g.u_v_px = DetectionVFromData(obs, values, options.plate, scans.width, 0.25 * scans.width,
-                                  &g.u_v_points);
-    if (g.u_v_points < kMinFlatPoints) {
-      g.u_v_px =
-          DetectionVFromData(obs, values, options.plate, scans.width, scans.width, &g.u_v_points);
-    }
+    g.u_v_px = DetectionVFromData(obs, values, options.plate, scans.width, &g.u_v_points);
   }
   g.u_robot_mm = uo.u_robot_mm;
   g.u_robot_deg = uo.u_robot_deg;

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "solver/covariance.h"
-#include "solver/observations.h"
 
 namespace lpcal {
 
@@ -28,17 +27,14 @@ LocateResult LocatePlate(const ScanSet& scans, CalibrationOptions options,
   }
   out.fit_covariance = c.Chosen();
   if (calibration && !calibration->params.empty()) {
-    // H at the located pose, over every parameter.
-    const Observations obs = BuildObservations(scans, options.clip, options.reduction);
-    const InformationSums sums = AccumulateInformation(
-        obs, out.fit.values, options.plate, PlateSurface(options.lm.blend_schedule_mm.back()),
-        out.fit.gate_mm, options.uncertainty, options.lm.threads);
+    // H at the located pose, over every parameter: the fit's own (Calibrate accumulated it
+    // for the fit's covariance, held parameters included).
+    const Eigen::MatrixXd& H = c.information;
     const int m = static_cast<int>(calibration->params.size());
-    Eigen::MatrixXd Hqq = sums.H.block(kPlateOffset, kPlateOffset, kPoseSize, kPoseSize);
+    const Eigen::MatrixXd Hqq = H.block(kPlateOffset, kPlateOffset, kPoseSize, kPoseSize);
     Eigen::MatrixXd Hqc(kPoseSize, m);
-    for (int b = 0; b < m; ++b) {
-      Hqc.col(b) = sums.H.block(kPlateOffset, calibration->params[b], kPoseSize, 1);
-    }
+    for (int b = 0; b < m; ++b)
+      Hqc.col(b) = H.block(kPlateOffset, calibration->params[b], kPoseSize, 1);
     const Eigen::MatrixXd K = -Hqq.ldlt().solve(Hqc);
     out.calibration_covariance = K * calibration->matrix * K.transpose();
     out.has_calibration_covariance = true;

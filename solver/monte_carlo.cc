@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "solver/simulation_config.h"
 #include "solver/uniform.h"
 
 namespace lpcal {
@@ -54,29 +55,40 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
   CHECK(error.empty()) << error;
   MonteCarloReport report;
   report.options = options;
-  SimulationOutput shared;  // mode starts: one simulation
-  if (options.mode == "starts") shared = Simulate(options.simulation);
-  for (int r = 0; r < options.runs; ++r) {
+  // The set-up with the first seed: mode starts calibrates it every run, mode noise in run 0.
+  SimulationOutput first;
+  if (options.mode == "starts" || options.calibration_from_simulation) {
+    first = Simulate(options.simulation);
+  }
+  if (options.calibration_from_simulation) {
+    const int threads = options.calibration.lm.threads;
+    report.options.calibration = ConfigForSimulation(options.simulation, first.scans).options;
+    report.options.calibration.lm.threads = threads;
+  }
+  const MonteCarloOptions& o = report.options;
+  for (int r = 0; r < o.runs; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     MonteCarloRun run;
     run.run = r;
-    SimulationOptions so = options.simulation;
-    CalibrationOptions co = options.calibration;
+    SimulationOptions so = o.simulation;
+    CalibrationOptions co = o.calibration;
     co.lm.dev_every_iteration = false;
-    if (options.mode == "noise") {
-      so.seed = options.simulation.seed + static_cast<uint64_t>(r);
+    if (o.mode == "noise") {
+      so.seed = o.simulation.seed + static_cast<uint64_t>(r);
     } else {
-      const ParamVector d = HandEyeOffset(options, r);
+      const ParamVector d = HandEyeOffset(o, r);
       for (int i = 0; i < kNumParams; ++i) {
         co.values[i] += d[i];
-        if (options.mode == "hand-eye") so.truth[i] += d[i];
+        if (o.mode == "hand-eye") so.truth[i] += d[i];
       }
-      if (options.mode == "hand-eye") so.seed = options.simulation.seed + static_cast<uint64_t>(r);
+      if (o.mode == "hand-eye") so.seed = o.simulation.seed + static_cast<uint64_t>(r);
     }
     run.seed = so.seed;
     run.truth = so.truth;
-    const SimulationOutput local = options.mode == "starts" ? SimulationOutput() : Simulate(so);
-    const ScanSet& scans = options.mode == "starts" ? shared.scans : local.scans;
+    const bool reuse_first =
+        o.mode == "starts" || (o.mode == "noise" && r == 0 && !first.scans.scans.empty());
+    const SimulationOutput local = reuse_first ? SimulationOutput() : Simulate(so);
+    const ScanSet& scans = reuse_first ? first.scans : local.scans;
     const CalibrationResult result = Calibrate(scans, co);
     run.values = result.values;
     run.converged = result.converged;
@@ -87,9 +99,8 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
     }
     if (c.computed) {
       for (size_t a = 0; a < c.params.size(); ++a) {
-        if (c.undetermined[a]) continue;  // NaN: the data do not determine it
-        run.std_robot[c.params[a]] = std::sqrt(std::max(0.0, c.robot(a, a)));
-        run.std_independent[c.params[a]] = std::sqrt(std::max(0.0, c.independent(a, a)));
+        run.std_robot[c.params[a]] = c.StdAt(c.robot, a);
+        run.std_independent[c.params[a]] = c.StdAt(c.independent, a);
       }
     }
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -103,7 +114,7 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
   report.converged = static_cast<int>(ok.size());
   std::vector<int> free;
   for (int i = 0; i < kNumParams; ++i) {
-    if (options.calibration.optimize[i]) free.push_back(i);
+    if (o.calibration.optimize[i]) free.push_back(i);
   }
   // In hand-eye mode the truth moves: spreads of the error (value - truth), which for the
   // parameters that stay is the spread of the value.

@@ -31,6 +31,10 @@ struct MonteCarloOptions {
   std::string mode = "noise";    // noise | starts | hand-eye
   SimulationOptions simulation;  // the set-up (seed: the first run's)
   CalibrationOptions calibration;
+  // Instead of `calibration`'s settings (its lm.threads kept): the configuration lpcal
+  // simulate writes for the set-up (solver/simulation_config.h), from its first simulation
+  // (the one mode starts shares and mode noise's run 0 uses, simulated once).
+  bool calibration_from_simulation = false;
   int runs = 20;
   double rotation_spread_deg = 5.0;
   double translation_spread_mm = 7.5;

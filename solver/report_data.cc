@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "solver/deviation.h"
 
 namespace lpcal {
 
@@ -15,39 +18,22 @@ ReportData BuildReportData(const ScanSet& scans, const ParamVector& values,
   d.points = Reconstruct(scans, values, Frame::kPlate);
   d.deviation.resize(d.points.size());
   d.accepted.resize(d.points.size());
-  const bool gated = std::isfinite(gate_mm) && gate_mm > 0.0;
-  double s1 = 0.0;
+  const double gate =
+      std::isfinite(gate_mm) && gate_mm > 0.0 ? gate_mm : std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < d.points.size(); ++i) {
     const auto& p = d.points[i].p;
-    const double e = ExactPlateHeight(plate, p[0], p[1]) - p[2];
-    d.deviation[i] = static_cast<float>(e);
-    d.accepted[i] = std::isfinite(e) && (!gated || std::abs(e) < gate_mm);
-    if (d.accepted[i]) {
-      ++d.stats.points;
-      s1 += e;
-    } else {
-      ++d.stats.rejected;
-    }
+    d.deviation[i] = ExactPlateHeight(plate, p[0], p[1]) - p[2];
+    d.accepted[i] = std::abs(d.deviation[i]) < gate;  // false for NaN and infinity
   }
   DeviationStats& st = d.stats;
+  const Moments moments = MomentsWithin(d.deviation, gate);
+  st.points = moments.count;
+  st.rejected = d.points.size() - moments.count;
   if (st.points == 0) return d;
-  const double n = static_cast<double>(st.points);
-  st.mean = s1 / n;
-  double m2 = 0.0, m3 = 0.0, m4 = 0.0;
-  for (size_t i = 0; i < d.points.size(); ++i) {
-    if (!d.accepted[i]) continue;
-    const double c = d.deviation[i] - st.mean;
-    const double c2 = c * c;
-    m2 += c2;
-    m3 += c2 * c;
-    m4 += c2 * c2;
-  }
-  m2 /= n;
-  m3 /= n;
-  m4 /= n;
-  st.std = std::sqrt(m2);
-  st.skewness = m2 > 0.0 ? m3 / std::pow(m2, 1.5) : 0.0;
-  st.kurtosis = m2 > 0.0 ? m4 / (m2 * m2) : 0.0;
+  st.mean = moments.mean;
+  st.std = moments.std;
+  st.skewness = moments.skewness;
+  st.kurtosis = moments.kurtosis;
   const double half = 4.0 * std::max(st.std, 1e-9);
   st.bin_low = st.mean - half;
   st.bin_width = 2.0 * half / bins;

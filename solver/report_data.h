@@ -36,7 +36,7 @@ struct DeviationMap {
 
 struct ReportData {
   std::vector<ReconstructedPoint> points;  // plate frame
-  std::vector<float> deviation;            // e per point (mm)
+  std::vector<double> deviation;           // e per point (mm)
   std::vector<bool> accepted;
   DeviationStats stats;
   DeviationMap map;

@@ -107,7 +107,9 @@ TEST(GumBudgetTest, CombinationByHand) {
     sum += det2 + tp2 + rob2;
   }
   EXPECT_NEAR(g.combined[3], std::sqrt(sum), 1e-15);
-  // At the image centre v moves the point mostly in depth: ~0.44 mm/px (MODEL-NOTES).
+  // At the image centre v moves the point mostly in depth: ~0.44 mm/px at the mid-range
+  // stand-off (MODEL-NOTES); 0.05 leaves room for the reference scan's tilt (up to 10 deg)
+  // and is far below what a wrong sign or unit would give.
   EXPECT_NEAR(std::abs(g.c_v[2]), 0.44, 0.05);
 }
 

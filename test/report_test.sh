@@ -45,7 +45,7 @@ grep -q "needs a calibration result" "$W/err.txt" || fail "report of a scans fil
 
 # Headless Chromium: a screenshot of the report against one of an empty page of the same
 # size. A blank render compresses to almost nothing; the report's images, tables and plots
-# make its PNG many times larger (measured: ~570 kB against ~10 kB).
+# make its PNG many times larger (measured here at this window size: 340 kB against 13 kB).
 shot() {
   "$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
     --disable-background-networking --disable-component-update --disable-sync \

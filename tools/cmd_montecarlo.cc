@@ -7,7 +7,6 @@
 #include "io/monte_carlo_io.h"
 #include "io/result_io.h"
 #include "solver/monte_carlo.h"
-#include "solver/simulation_config.h"
 #include "tools/args.h"
 #include "tools/commands.h"
 
@@ -54,9 +53,7 @@ int RunMonteCarloCommand(int argc, char** argv) {
     RefuseOverwrite(out_path, args.Get("config"));
     o.calibration = ReadConfig(args.Get("config"));
   } else {
-    // DEV_max from the first run's data (every run has the same set-up).
-    const SimulationOutput first = Simulate(o.simulation);
-    o.calibration = ConfigForSimulation(o.simulation, first.scans).options;
+    o.calibration_from_simulation = true;  // DEV_max from the first simulation's noise floor
   }
   o.calibration.lm.threads = args.GetInt("threads");
   const std::string error = o.Check();
