@@ -229,6 +229,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadInteger("min_stage_points", &lm.min_stage_points);
     s.ReadString("loss", &lm.loss);
     s.ReadBool("final_stage_gated", &lm.final_stage_gated);
+    s.ReadString("final_stage_residual", &lm.final_stage_residual);
     s.ReadNumber("huber_scale_mm", &lm.huber_scale_mm);
     s.ReadNumber("huber_auto_factor", &lm.huber_auto_factor);
     s.ReadNumber("huber_min_scale_mm", &lm.huber_min_scale_mm);
@@ -480,6 +481,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"blur_profile_stride", o.lm.blur_profile_stride},
                  {"loss", o.lm.loss},
                  {"final_stage_gated", o.lm.final_stage_gated},
+                 {"final_stage_residual", o.lm.final_stage_residual},
                  {"huber_scale_mm", o.lm.huber_scale_mm},
                  {"huber_auto_factor", o.lm.huber_auto_factor},
                  {"huber_min_scale_mm", o.lm.huber_min_scale_mm},

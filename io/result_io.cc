@@ -178,6 +178,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                       {"huber_scale_mm", s.huber_scale_mm},
                       {"profile_stride", s.profile_stride},
                       {"gate_mm", s.gate_mm},
+                      {"residual", s.residual},
                       {"iterations", s.iterations},
                       {"termination", s.termination},
                       {"message", s.message},

@@ -8,6 +8,6 @@ target_link_libraries(lpcal_model PUBLIC Ceres::ceres Threads::Threads
                       PRIVATE $<BUILD_INTERFACE:lpcal_options>)
 install(TARGETS lpcal_model EXPORT lpcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES parameters.h plate.h pose.h profilometer.h scalar.h scan_set.h simulator.h
-              transform_chain.h
+install(FILES column_root.h parameters.h plate.h pose.h profilometer.h scalar.h scan_set.h
+              simulator.h transform_chain.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpcal/model)

@@ -24,26 +24,51 @@
 namespace lpcal {
 
 // Observed normalized coordinates -> corrected (undistorted) normalized coordinates.
-template <typename T>
-void CorrectDistortion(const T* intrinsics, const T& x, const T& y, T* x_ud, T* y_ud) {
-  const T& k1 = intrinsics[kK1];
-  const T& k2 = intrinsics[kK2];
-  const T& p1 = intrinsics[kP1];
-  const T& p2 = intrinsics[kP2];
+// P is the intrinsics' scalar, T the coordinates' (P, or a Jet over the pixel when P is double).
+template <typename P, typename T>
+void CorrectDistortion(const P* intrinsics, const T& x, const T& y, T* x_ud, T* y_ud) {
+  const P& k1 = intrinsics[kK1];
+  const P& k2 = intrinsics[kK2];
+  const P& p1 = intrinsics[kP1];
+  const P& p2 = intrinsics[kP2];
   const T r2 = x * x + y * y;
   const T radial = T(1.0) + k1 * r2 + k2 * r2 * r2;
   *x_ud = x * radial + p1 * (r2 + T(2.0) * x * x) + T(2.0) * p2 * x * y;
   *y_ud = y * radial + T(2.0) * p1 * x * y + p2 * (r2 + T(2.0) * y * y);
 }
 
-// Pixel (u, v) -> point in {S}. u and v are templated too so that the sensitivity to the
-// detection can be taken by autodiff (GUM budget); pass T(u), T(v) from data.
-template <typename T>
-void SensorPointFromPixel(const T* intrinsics, const T& u, const T& v, T* point_in_sensor) {
+// The trigonometry of alpha and theta, shared by every pixel of one sensor (computed once
+// per evaluation instead of once per point).
+template <typename P>
+struct SensorTrig {
+  P tan_a, cos_a, sin_a, cos_t, sin_t;
+  P z0;  // L / tan(alpha): {S}'s origin on the optical axis
+};
+
+template <typename P>
+SensorTrig<P> SensorTrigOf(const P* intrinsics) {
   using std::cos;
   using std::sin;
   using std::tan;
-  const T& f = intrinsics[kF];
+  const P alpha = intrinsics[kAlpha] * kDegToRad;
+  const P theta = intrinsics[kTheta] * kDegToRad;
+  SensorTrig<P> s;
+  s.tan_a = tan(alpha);
+  s.cos_a = cos(alpha);
+  s.sin_a = sin(alpha);
+  s.cos_t = cos(theta);
+  s.sin_t = sin(theta);
+  s.z0 = intrinsics[kL] / s.tan_a;
+  return s;
+}
+
+// Pixel (u, v) -> point in {S}, with the sensor's trigonometry given. P is the intrinsics'
+// scalar, T the pixel's and the point's: P itself, or a Jet over (u, v) with P = double (the
+// model's row, model/column_root.h; the sensitivity to the detection, GUM budget).
+template <typename P, typename T>
+void SensorPointFromPixel(const P* intrinsics, const SensorTrig<P>& trig, const T& u, const T& v,
+                          T* point_in_sensor) {
+  const P& f = intrinsics[kF];
   const T x = (u - intrinsics[kCU]) * intrinsics[kDU] / f;
   const T y = (v - intrinsics[kCV]) * intrinsics[kDV] / f;
   T x_ud, y_ud;
@@ -51,23 +76,26 @@ void SensorPointFromPixel(const T* intrinsics, const T& u, const T& v, T* point_
   const T u_n = -x_ud;
   const T v_n = -y_ud;
 
-  const T alpha = intrinsics[kAlpha] * kDegToRad;
-  const T theta = intrinsics[kTheta] * kDegToRad;
-  const T& L = intrinsics[kL];
-  const T ta = tan(alpha);
-  const T z_c = L / (v_n + ta);
+  const P& L = intrinsics[kL];
+  const T z_c = L / (v_n + trig.tan_a);
   const T x_c = z_c * v_n;
   const T y_c = -z_c * u_n;
-  const T z_rel = z_c - L / ta;  // Z_C relative to the origin of {S}
+  const T z_rel = z_c - trig.z0;  // Z_C relative to the origin of {S}
 
   // Ry(alpha) then Rz(theta).
-  const T ca = cos(alpha), sa = sin(alpha), ct = cos(theta), st = sin(theta);
-  const T qx = ca * x_c + sa * z_rel;
+  const T qx = trig.cos_a * x_c + trig.sin_a * z_rel;
   const T qy = y_c;
-  const T qz = -sa * x_c + ca * z_rel;
-  point_in_sensor[0] = ct * qx - st * qy;
-  point_in_sensor[1] = st * qx + ct * qy;
+  const T qz = -trig.sin_a * x_c + trig.cos_a * z_rel;
+  point_in_sensor[0] = trig.cos_t * qx - trig.sin_t * qy;
+  point_in_sensor[1] = trig.sin_t * qx + trig.cos_t * qy;
   point_in_sensor[2] = qz;
+}
+
+// Pixel (u, v) -> point in {S}. u and v are templated too so that the sensitivity to the
+// detection can be taken by autodiff (GUM budget); pass T(u), T(v) from data.
+template <typename T>
+void SensorPointFromPixel(const T* intrinsics, const T& u, const T& v, T* point_in_sensor) {
+  SensorPointFromPixel(intrinsics, SensorTrigOf(intrinsics), u, v, point_in_sensor);
 }
 
 // The camera's pose in {S} (sensor_from_camera): P_S = R_CS (P_C - (0,0,L/tan a)).

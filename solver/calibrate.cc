@@ -86,18 +86,33 @@ CalibrationProblem::CalibrationProblem(const Observations& obs, const Calibratio
 
 std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
                                                           const PointLoss& loss, int profile_stride,
-                                                          bool extrinsics_only) {
+                                                          bool extrinsics_only, ResidualForm form) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   auto problem = std::make_unique<ceres::Problem>(po);
+  const bool detection = form == ResidualForm::kDetection;
+  std::vector<std::unique_ptr<ProfileCost>> costs(obs_.profiles.size());
+  scales_.assign(detection ? obs_.NumPoints() : 0, std::nan(""));
   for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
     const ProfileObservation& p = obs_.profiles[k];
-    problem->AddResidualBlock(
-        new ProfileCost(options_.plate, p.base_from_flange, obs_.u.data() + p.begin,
-                        obs_.v.data() + p.begin, static_cast<int>(p.end - p.begin), surface, loss),
-        nullptr, intrinsics(), hand_eye(), plate());
+    costs[k] = std::make_unique<ProfileCost>(options_.plate, p.base_from_flange,
+                                             obs_.u.data() + p.begin, obs_.v.data() + p.begin,
+                                             static_cast<int>(p.end - p.begin), surface, loss,
+                                             detection ? scales_.data() + p.begin : nullptr);
+  }
+  if (detection) {  // s_i at the current values, every used profile
+    const double* parameters[3] = {intrinsics(), hand_eye(), plate()};
+    ParallelFor(obs_.profiles.size(), options_.lm.threads, [&](size_t begin, size_t end) {
+      for (size_t k = begin; k < end; ++k) {
+        if (costs[k])
+          costs[k]->DetectionScales(parameters, scales_.data() + obs_.profiles[k].begin);
+      }
+    });
+  }
+  for (std::unique_ptr<ProfileCost>& cost : costs) {
+    if (cost) problem->AddResidualBlock(cost.release(), nullptr, intrinsics(), hand_eye(), plate());
   }
   struct Block {
     double* data;
@@ -184,8 +199,11 @@ bool SolveLm(CalibrationProblem* cp, const CalibrationOptions& options, Clock::t
         obs.NumPoints() / static_cast<size_t>(std::max(1, options.lm.min_stage_points)));
     const int usable_stride = static_cast<int>(std::max<size_t>(1, std::min<size_t>(stride, most)));
     stage.profile_stride = usable_stride;
+    ResidualForm form = ResidualForm::kHeight;
+    if (last) CHECK(ResidualFormFromString(options.lm.final_stage_residual, &form));
+    stage.residual = last ? options.lm.final_stage_residual : "height";
     std::unique_ptr<ceres::Problem> problem =
-        cp->Build(surface, loss, usable_stride, plan[s].extrinsics_only);
+        cp->Build(surface, loss, usable_stride, plan[s].extrinsics_only, form);
 
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
@@ -362,8 +380,13 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     // plate to within a few micrometres of height).
     const Clock::time_point tu = Clock::now();
     const PlateSurface surface(options.lm.blend_schedule_mm.back());
+    // The final stage's residual form; Powell's objective is the height deviation.
+    ResidualForm form = ResidualForm::kHeight;
+    if (options.method != "powell") {
+      CHECK(ResidualFormFromString(options.lm.final_stage_residual, &form));
+    }
     const InformationSums sums =
-        AccumulateInformation(obs, result.values, options.plate, surface, dev.gate_mm,
+        AccumulateInformation(obs, result.values, options.plate, surface, dev.gate_mm, form,
                               options.uncertainty, options.lm.threads);
     result.covariance =
         CovarianceFromInformation(sums, options.optimize, options.weight, options.uncertainty);

@@ -27,6 +27,7 @@
 #include "solver/identifiability.h"
 #include "solver/observations.h"
 #include "solver/point_loss.h"
+#include "solver/profile_cost.h"
 
 namespace lpcal {
 
@@ -38,8 +39,11 @@ class CalibrationProblem {
 
   // A problem on the plate `surface` with `loss` on every point,
   // over every `profile_stride`-th profile; with `extrinsics_only` the intrinsics are held.
+  // The detection form's scales (solver/profile_cost.h) are taken at the current values and
+  // kept here: the problem must not outlive this object or the next Build().
   std::unique_ptr<ceres::Problem> Build(const PlateSurface& surface, const PointLoss& loss,
-                                        int profile_stride = 1, bool extrinsics_only = false);
+                                        int profile_stride = 1, bool extrinsics_only = false,
+                                        ResidualForm form = ResidualForm::kHeight);
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }
@@ -52,6 +56,7 @@ class CalibrationProblem {
   const Observations& obs_;
   const CalibrationOptions& options_;
   ParamVector values_;
+  std::vector<double> scales_;  // per point of obs_, the detection form's s_i
 };
 
 // One iteration of LM (a stage's Ceres iteration) or one sweep of Powell's method (stage:
@@ -73,9 +78,10 @@ struct StageRecord {
   double blend_mm = 0.0;
   double blur_mm = 0.0;
   bool extrinsics_only = false;
-  double huber_scale_mm = 0.0;  // 0: no Huber loss
-  double gate_mm = 0.0;         // > 0: squares gated at this |e| (the final stage)
-  int profile_stride = 1;       // every n-th profile was used in this stage
+  double huber_scale_mm = 0.0;      // 0: no Huber loss
+  double gate_mm = 0.0;             // > 0: squares gated at this |e| (the final stage)
+  std::string residual = "height";  // "height" or "detection" (solver/profile_cost.h)
+  int profile_stride = 1;           // every n-th profile was used in this stage
   int iterations = 0;
   std::string termination;
   std::string message;  // Ceres' (or the Powell search's) reason for ending the stage

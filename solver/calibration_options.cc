@@ -120,6 +120,9 @@ std::string CalibrationOptions::Check(bool require_free) const {
   if (lm.min_stage_points < 1) err << "solver.min_stage_points must be >= 1; ";
   if (lm.blur_profile_stride < 1) err << "solver.blur_profile_stride must be >= 1; ";
   if (lm.loss != "huber" && lm.loss != "none") err << "solver.loss must be \"huber\" or \"none\"; ";
+  if (lm.final_stage_residual != "detection" && lm.final_stage_residual != "height") {
+    err << "solver.final_stage_residual must be \"detection\" or \"height\"; ";
+  }
   if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) ||
       !(lm.huber_scale_mm >= 0.0)) {
     err << "solver: Huber scale settings must be positive; ";

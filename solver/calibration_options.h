@@ -67,6 +67,11 @@ struct LmOptions {
   // The final stage minimizes the squares of the residuals that the gate (eq. 17) accepts at
   // its start, i.e. the reported DEV itself, instead of the Huber cost.
   bool final_stage_gated = true;
+  // The final stage's residual (solver/profile_cost.h): "detection", the deviation along the
+  // detected row v where the noise is, in mm (no errors-in-variables bias: with "height"
+  // detection noise of 0.3 px pulled f and L 4-5 std high on a detection-only simulation), or
+  // "height", e = Ref - Z_R at the detected v (the paper's objective; the earlier stages use it).
+  std::string final_stage_residual = "detection";
   double huber_scale_mm = 0.0;
   double huber_auto_factor = 3.0;
   double huber_min_scale_mm = 0.02;

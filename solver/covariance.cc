@@ -31,19 +31,23 @@ struct ScanSums {
 
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
                     const ParamVector& values, const PlateGeometry& plate,
-                    const PlateSurface& surface, double gate_mm, ScanSums* out) {
+                    const PlateSurface& surface, double gate_mm, ResidualForm form, ScanSums* out) {
   const double* intr = values.data() + kIntrinsicOffset;
   const double* he = values.data() + kHandEyeOffset;
   const double* pl = values.data() + kPlateOffset;
   const double* parameters[3] = {intr, he, pl};
   const Rigid3<double> flange_from_sensor = RigidFromPose(he);
   RowJ j0, j1, j2;
-  std::vector<double> r;
+  std::vector<double> r, scales;
+  const bool detection = form == ResidualForm::kDetection;
   for (size_t k : profiles) {
     const ProfileObservation& po = obs.profiles[k];
     const int n = static_cast<int>(po.end - po.begin);
+    scales.resize(n);
     const ProfileCost cost(plate, po.base_from_flange, obs.u.data() + po.begin,
-                           obs.v.data() + po.begin, n, surface, PointLoss::Gated(gate_mm));
+                           obs.v.data() + po.begin, n, surface, PointLoss::Gated(gate_mm),
+                           detection ? scales.data() : nullptr);
+    if (detection) cost.DetectionScales(parameters, scales.data());
     r.resize(n);
     j0.resize(n, kNumIntrinsics);
     j1.resize(n, kPoseSize);
@@ -86,8 +90,8 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
 
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
-                                      double gate_mm, const UncertaintyOptions& options,
-                                      int threads) {
+                                      double gate_mm, ResidualForm form,
+                                      const UncertaintyOptions& options, int threads) {
   int n_scans = 0;
   for (const ProfileObservation& po : obs.profiles) n_scans = std::max(n_scans, po.scan + 1);
   std::vector<std::vector<size_t>> by_scan(n_scans);
@@ -95,7 +99,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   std::vector<ScanSums> per_scan(n_scans);
   ParallelFor(n_scans, threads, [&](size_t begin, size_t end) {
     for (size_t s = begin; s < end; ++s) {
-      AccumulateScan(obs, by_scan[s], values, plate, surface, gate_mm, &per_scan[s]);
+      AccumulateScan(obs, by_scan[s], values, plate, surface, gate_mm, form, &per_scan[s]);
     }
   });
   const double ut2 = options.u_robot_mm * options.u_robot_mm;

@@ -1,7 +1,8 @@
 // Covariance of the calibrated parameters at the solution, from the final stage's residuals.
 //
-//   r_i(p)   the final stage's residuals: smooth plate of the last blend width, the gate of
-//            eq. 17 as the loss (a point beyond it contributes neither residual nor slope);
+//   r_i(p)   the final stage's residuals: smooth plate of the last blend width, its residual
+//            form (height or detection, solver/profile_cost.h; both in mm), the gate of eq. 17
+//            as the loss (a point beyond it contributes neither residual nor slope);
 //            i = 1..N over the accepted points
 //   J        dr/dp over the free parameters p (autodiff, ProfileCost); H = J^T J
 //
@@ -40,6 +41,7 @@
 #include "model/plate.h"
 #include "solver/calibration_options.h"
 #include "solver/observations.h"
+#include "solver/profile_cost.h"
 
 namespace lpcal {
 
@@ -86,11 +88,12 @@ struct CovarianceEstimate {
   Eigen::MatrixXd Correlation() const;
 };
 
-// H, B, ... over the final stage's points (see the header comment).
+// H, B, ... over the final stage's points (see the header comment), with the final stage's
+// residual form (the detection form's scales taken at `values`).
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
-                                      double gate_mm, const UncertaintyOptions& options,
-                                      int threads);
+                                      double gate_mm, ResidualForm form,
+                                      const UncertaintyOptions& options, int threads);
 
 // The linear algebra of the header on given sums (tested on closed-form linear models).
 CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,

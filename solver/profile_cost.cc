@@ -2,21 +2,37 @@
 
 #include <ceres/jet.h>
 
+#include <cmath>
+
+#include "model/column_root.h"
 #include "model/parameters.h"
 #include "model/transform_chain.h"
 
 namespace lpcal {
 
+bool ResidualFormFromString(const std::string& name, ResidualForm* form) {
+  if (name == "height") {
+    *form = ResidualForm::kHeight;
+  } else if (name == "detection") {
+    *form = ResidualForm::kDetection;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 ProfileCost::ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange,
                          const uint16_t* u, const double* v, int num_points,
-                         const PlateSurface& surface, const PointLoss& loss)
+                         const PlateSurface& surface, const PointLoss& loss,
+                         const double* detection_scale)
     : plate_(plate),
       base_from_flange_(base_from_flange),
       u_(u),
       v_(v),
       n_(num_points),
       surface_(surface),
-      loss_(loss) {
+      loss_(loss),
+      scale_(detection_scale) {
   set_num_residuals(num_points);
   mutable_parameter_block_sizes()->assign({kNumIntrinsics, kPoseSize, kPoseSize});
 }
@@ -27,16 +43,19 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
   const double* flange_from_sensor = parameters[1];
   const double* base_from_plate = parameters[2];
   const bool want_j = jacobians != nullptr && (jacobians[0] || jacobians[1] || jacobians[2]);
+  const SensorTrig<double> trig = SensorTrigOf(intrinsics);
 
   if (!want_j) {
     const Rigid3<double> plate_from_sensor =
         PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
     for (int i = 0; i < n_; ++i) {
+      const DetectionRow row = Row(intrinsics, trig, plate_from_sensor, i);
       double p[3];
-      SensorPointFromPixel<double>(intrinsics, u_[i], v_[i], p);
+      SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, p);
       Apply(plate_from_sensor, p, p);
-      double dr_de;
-      loss_.Apply(PlateDeviation(plate_, p, surface_), &residuals[i], &dr_de);
+      double dr_dd;
+      loss_.Apply(row.offset + row.factor * PlateDeviation(plate_, p, surface_), &residuals[i],
+                  &dr_dd);
     }
     return true;
   }
@@ -56,18 +75,21 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
   using JI = ceres::Jet<double, kNumIntrinsics>;
   JI intr[kNumIntrinsics];
   for (int k = 0; k < kNumIntrinsics; ++k) intr[k] = JI(intrinsics[k], k);
+  const SensorTrig<JI> trig_j = SensorTrigOf(intr);
 
   using J2 = ceres::Jet<double, 2>;
   for (int i = 0; i < n_; ++i) {
+    const DetectionRow row = Row(intrinsics, trig, Tv, i);
     JI ps[3];
-    SensorPointFromPixel(intr, JI(u_[i]), JI(v_[i]), ps);
+    SensorPointFromPixel(intr, trig_j, JI(u_[i]), JI(row.v), ps);
     const double psv[3] = {ps[0].a, ps[1].a, ps[2].a};
     double pr[3];
     Apply(Tv, psv, pr);
     const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), surface_);
-    double dr_de;
-    loss_.Apply(ref.a - pr[2], &residuals[i], &dr_de);
-    // de/dP_R, scaled by the loss' dr/de.
+    double dr_dd;
+    loss_.Apply(row.offset + row.factor * (ref.a - pr[2]), &residuals[i], &dr_dd);
+    // de/dP_R, scaled by dd/de (1, or s/e' in the detection form) and the loss' dr/dd.
+    const double dr_de = dr_dd * row.factor;
     const double w[3] = {dr_de * ref.v[0], dr_de * ref.v[1], -dr_de};
     if (jacobians[0]) {
       double wr[3];  // w^T R
@@ -95,6 +117,31 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
     }
   }
   return true;
+}
+
+ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const SensorTrig<double>& trig,
+                                           const Rigid3<double>& plate_from_sensor, int i) const {
+  DetectionRow row;
+  row.v = v_[i];
+  if (scale_ == nullptr || !std::isfinite(scale_[i])) return row;
+  const ColumnRoot root =
+      FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
+  if (!root.found) return row;
+  row.v = root.v;
+  row.factor = scale_[i] / root.slope;
+  row.offset = scale_[i] * (v_[i] - root.v);
+  return row;
+}
+
+void ProfileCost::DetectionScales(double const* const* parameters, double* scales) const {
+  const Rigid3<double> plate_from_sensor =
+      PlateFromSensor(parameters[1], parameters[2], base_from_flange_);
+  const SensorTrig<double> trig = SensorTrigOf(parameters[0]);
+  for (int i = 0; i < n_; ++i) {
+    const ColumnRoot root =
+        FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor, u_[i], v_[i]);
+    scales[i] = root.found ? root.slope : std::nan("");
+  }
 }
 
 }  // namespace lpcal

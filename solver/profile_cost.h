@@ -1,7 +1,26 @@
 // All residuals of one profile as one Ceres residual block (one robot pose per profile).
 //
+// Height form (no scales given; the coarse and wide stages):
 //   e_i = Ref_b(X_R,i, Y_R,i) - Z_R,i,   i = 0 .. n-1     (PointResidual, per point)
 //   r_i = sign(e_i) sqrt(rho(e_i^2))                        (the point's loss, point_loss.h)
+//
+// Detection form (per-point scales s_i given; the final stage). The noise of a detection is
+// in its row v (u is an exact column index), and e_i takes the noisy v_i as exact: least
+// squares of e are then biased (errors in variables), E[sum e^2] ~ sum e(v*)^2 +
+// sigma_v^2 sum (de/dv)^2, whose second term shrinks as f and L grow (fewer mm per pixel);
+// measured on detection-only simulations: f and L several of their std too high, growing as
+// sigma_v^2. The detection form measures the deviation along v instead:
+//   v^_i(p)   the model's row for column u_i (model/column_root.h): e(p; u_i, v^_i) = 0
+//   d_i = s_i (v_i - v^_i(p)) + (s_i / e'_i) e(p; u_i, v^_i)       (the second term is ~1e-13:
+//             the last Newton correction, kept so that value and slope agree to first order)
+//   dd_i/dp = (s_i / e'_i) de/dp at (u_i, v^_i),   e'_i = de/dv there     (implicit function)
+//   r_i = sign(d_i) sqrt(rho(d_i^2))
+// d_i = s_i delta_i at the true parameters: linear in the detection noise delta_i, so the
+// estimating equation has zero mean and the estimate no errors-in-variables bias. s_i = e'
+// at the stage's start values (DetectionScales), fixed during the stage, makes d_i ~ e_i in
+// millimetres (gate, Huber scale, DEV, covariance keep their units) and does not depend on
+// the point's own noise (a weight that did would bring a bias back). A point whose root is
+// not found (model/column_root.h), or whose scale is NaN, keeps the height form.
 //
 // Blocks: intrinsics [12], flange_from_sensor [6], base_from_plate [6]; n residuals (mm).
 // The Jacobian is autodiff, composed by the chain rule at the frame boundary so that the
@@ -17,24 +36,47 @@
 #include <ceres/cost_function.h>
 
 #include <cstdint>
+#include <string>
 
 #include "model/plate.h"
 #include "model/pose.h"
+#include "model/profilometer.h"
 #include "solver/point_loss.h"
 
 namespace lpcal {
 
+enum class ResidualForm { kHeight, kDetection };
+
+// "height" / "detection" (the configuration's lm.final_stage_residual); false if neither.
+bool ResidualFormFromString(const std::string& name, ResidualForm* form);
+
 class ProfileCost : public ceres::CostFunction {
  public:
-  // u, v point into storage that outlives the cost function.
+  // u, v (and detection_scale, if given) point into storage that outlives the cost function.
+  // detection_scale: nullptr for the height form, else s_i per point (the detection form).
   ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_from_flange, const uint16_t* u,
               const double* v, int num_points, const PlateSurface& surface,
-              const PointLoss& loss = PointLoss::Squared());
+              const PointLoss& loss = PointLoss::Squared(),
+              const double* detection_scale = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
+  // s_i = de/dv at the model's row v^_i for the parameters given (mm per px), NaN where no
+  // root is found: the scales of the detection form.
+  void DetectionScales(double const* const* parameters, double* scales) const;
+
  private:
+  // Where point i is evaluated: its row, and d = offset + factor * e there (height form:
+  // v_i, 0, 1; detection form: v^_i, s_i (v_i - v^_i), s_i / e'_i).
+  struct DetectionRow {
+    double v = 0.0;
+    double offset = 0.0;
+    double factor = 1.0;
+  };
+  DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
+                   const Rigid3<double>& plate_from_sensor, int i) const;
+
   const PlateGeometry plate_;
   const Rigid3<double> base_from_flange_;
   const uint16_t* const u_;
@@ -42,6 +84,7 @@ class ProfileCost : public ceres::CostFunction {
   const int n_;
   const PlateSurface surface_;
   const PointLoss loss_;
+  const double* const scale_;
 };
 
 }  // namespace lpcal

@@ -9,6 +9,7 @@
 
 #include "model/simulator.h"
 #include "solver/deviation.h"
+#include "solver/simulation_config.h"
 #include "test/small_simulation.h"
 
 namespace lpcal {
@@ -68,6 +69,36 @@ TEST(CalibrateTest, DetectionOnlyRecoversTruth) {
   EXPECT_EQ(e[kTheta], t[kTheta]);
   std::printf("DEV %.6f mm (truth %.6f), %d iterations\n", r.result.dev_mm, r.dev_truth.dev_mm,
               r.result.iterations);
+}
+
+// Detection noise of 0.3 px (3x the paper's) on 40 profiles per scan, the same data twice.
+// With the height residual in the final stage, f and L come out 4.4 and 5.1 of their std
+// high (the errors-in-variables bias, solver/profile_cost.h; measured with lpcal calibrate
+// and solver.final_stage_residual "height"); the detection form leaves every free parameter
+// within 3 std of the truth (measured: 1.6 std at most, RZ_BR).
+TEST(CalibrateTest, DetectionFormHasNoErrorsInVariablesBias) {
+  SimulationOptions so = SmallSimulation("detection-only", 40);
+  so.sigma_v_px = 0.3;
+  so.seed = 1;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o = ConfigForSimulation(so, sim.scans).options;
+  o.lm.dev_every_iteration = false;
+  CalibrationOptions height = o;
+  height.lm.final_stage_residual = "height";
+  const CalibrationResult d = lpcal::Calibrate(sim.scans, o);
+  const CalibrationResult h = lpcal::Calibrate(sim.scans, height);
+  ASSERT_TRUE(d.converged) << (d.warnings.empty() ? "" : d.warnings[0]);
+  ASSERT_TRUE(h.converged) << (h.warnings.empty() ? "" : h.warnings[0]);
+  ASSERT_TRUE(d.covariance.computed);
+  for (int p : d.covariance.params) {
+    EXPECT_LT(std::abs(d.values[p] - so.truth[p]), 3.0 * d.covariance.Std(p)) << ParamName(p);
+  }
+  // The same data in the height form: f's bias is there to be removed (else this test could
+  // not tell the forms apart).
+  EXPECT_GT(h.values[kF] - so.truth[kF], 3.0 * h.covariance.Std(kF));
+  EXPECT_GT(h.values[kL] - so.truth[kL], 3.0 * h.covariance.Std(kL));
+  EXPECT_EQ(d.stages.back().residual, "detection");
+  EXPECT_EQ(h.stages.back().residual, "height");
 }
 
 // From Table A1 moved by the paper's randomization at its corner (+-5 deg, +-7.5 mm): Y_SZ

@@ -164,7 +164,10 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
   at.values = r.values;
   CalibrationProblem cp(obs, at);
   const PlateSurface surface(o.lm.blend_schedule_mm.back());
-  std::unique_ptr<ceres::Problem> problem = cp.Build(surface, PointLoss::Gated(r.gate_mm));
+  // The final stage's problem: the detection form, its scales at the solution (as the
+  // covariance takes them).
+  std::unique_ptr<ceres::Problem> problem =
+      cp.Build(surface, PointLoss::Gated(r.gate_mm), 1, false, ResidualForm::kDetection);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;  // every direction below min_reciprocal_condition_number dropped

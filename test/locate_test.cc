@@ -58,7 +58,9 @@ TEST(LocateTest, SecondPlateWithinReportedStd) {
     EXPECT_LE(std::abs(error), 3.0 * r.Std(k)) << ParamName(i) << " std " << r.Std(k);
     // The calibration's own uncertainty dominates the translations (its hand-eye
     // translations scatter by ~0.3 mm under this robot): the fit's alone would be too small.
-    if (k < 3) EXPECT_GT(r.calibration_covariance(k, k), r.fit_covariance(k, k));
+    if (k < 3) {
+      EXPECT_GT(r.calibration_covariance(k, k), r.fit_covariance(k, k));
+    }
   }
   // Intrinsics and hand-eye stayed where the calibration put them.
   for (int i = 0; i < kPlateOffset; ++i) EXPECT_EQ(r.fit.values[i], cal.values[i]);

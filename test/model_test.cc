@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
+#include "model/column_root.h"
 #include "model/parameters.h"
 #include "model/pose.h"
 #include "model/profilometer.h"
@@ -160,6 +162,43 @@ TEST(TransformChainTest, HandComputedChain) {
   // e = -6.5 - 10.
   const PlateGeometry g;
   EXPECT_NEAR(PlateDeviation(g, pr, 0.0), -16.5, 1e-12);
+}
+
+// The model's row for a column, on the flat top, by hand. HandComputedPoint's sensor (alpha
+// 45 deg, L 100, dV/f 0.001): v_N = -(v - cV) dV/f and, with tan = 1,
+//   Z_S(v_N) = L cos(a) (1 - v_N) / (1 + v_N) - L cos(a) / tan(a) = (100/sqrt2) (-2 v_N / (1 +
+//   v_N)).
+// The plate {R} translated by (12.5, 3.5, t_z) from {S} with t_z = -Z_S(0.1) = 18.1818/sqrt2:
+// column 429's ray meets the top (Z_R = 0) at v_N = 0.1, i.e. v = 147, at (X_R, Y_R) =
+// (12.5, 9.0909 + 3.5), clear of every groove. e = -Z_R, so e' = -dZ_S/dv =
+// -(100/sqrt2) 2 / (1 + v_N)^2 * 0.001 = -0.2 / (sqrt2 * 1.21) mm/px.
+TEST(ColumnRootTest, HandComputedFlatTop) {
+  ParamVector p = DefaultParamValues();
+  p[kF] = 8.0;
+  p[kCU] = 329.0;
+  p[kCV] = 247.0;
+  p[kAlpha] = 45.0;
+  p[kL] = 100.0;
+  p[kTheta] = 0.0;
+  p[kK1] = p[kK2] = p[kP1] = p[kP2] = 0.0;
+  p[kDU] = p[kDV] = 0.008;
+  Rigid3<double> plate_from_sensor = RigidFromPose(std::array<double, 6>{}.data());
+  plate_from_sensor.t[0] = 12.5;
+  plate_from_sensor.t[1] = 3.5;
+  plate_from_sensor.t[2] = (100.0 / 1.1) * 0.2 / std::sqrt(2.0);  // -Z_S(0.1) = 18.18/sqrt2
+  const PlateGeometry g;
+  const PlateSurface smooth(0.005);
+  for (double v0 : {147.0, 150.0, 140.0, 160.0}) {
+    const ColumnRoot root = FindColumnRoot(g, smooth, p.data(), plate_from_sensor, 429.0, v0);
+    ASSERT_TRUE(root.found) << v0;
+    // Newton's last step is < 1e-6 px and its error ~ (e''/2e') step^2: far below 1e-9.
+    EXPECT_NEAR(root.v, 147.0, 1e-9) << v0;
+    // e' at the last iterate, within 1e-6 px of the root: relative 1e-6 or better.
+    EXPECT_NEAR(root.slope, -0.2 / (std::sqrt(2.0) * 1.21), 1e-7) << v0;
+    EXPECT_LE(root.steps, 6) << v0;
+  }
+  // Beyond the reach (40 px from the detection) there is no root to report.
+  EXPECT_FALSE(FindColumnRoot(g, smooth, p.data(), plate_from_sensor, 429.0, 207.0).found);
 }
 
 TEST(ParametersTest, NamesAndNearest) {

@@ -157,5 +157,133 @@ TEST(ProfileCostTest, HuberPerPoint) {
   EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
 }
 
+// The detection form against its per-point autodiff reference (values, Jacobians, and the
+// evaluation without Jacobians), with scales taken at other parameters than the evaluation's.
+TEST(ProfileCostTest, DetectionFormMatchesReference) {
+  Fixture f;
+  const int n = static_cast<int>(f.u.size());
+  for (double blend : {0.3, 0.01}) {
+    ProfileCost height(f.plate, f.pose, f.u.data(), f.v.data(), n, blend);
+    const double* at_start[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                                 f.params.data() + kPlateOffset};
+    std::vector<double> scales(n);
+    height.DetectionScales(at_start, scales.data());
+    ParamVector moved = f.params;
+    moved[kF] += 0.01;
+    moved[kRXSZ] -= 0.05;
+    moved[kZBR] += 0.1;
+    const double* params[3] = {moved.data(), moved.data() + kHandEyeOffset,
+                               moved.data() + kPlateOffset};
+    ProfileCost cost(f.plate, f.pose, f.u.data(), f.v.data(), n, blend, PointLoss::Squared(),
+                     scales.data());
+    std::vector<double> r(n), r_only(n), j0(n * 12), j1(n * 6), j2(n * 6);
+    double* jac[3] = {j0.data(), j1.data(), j2.data()};
+    ASSERT_TRUE(cost.Evaluate(params, r.data(), jac));
+    ASSERT_TRUE(cost.Evaluate(params, r_only.data(), nullptr));
+    int moved_points = 0;
+    for (int i = 0; i < n; ++i) {
+      ASSERT_TRUE(std::isfinite(scales[i])) << i;
+      // One pixel of v is ~0.44 mm of depth (MODEL-NOTES), of height 0.3-0.8 mm on this
+      // profile's flats and walls: a scale far outside is a wrong root or slope.
+      EXPECT_GT(std::abs(scales[i]), 0.2) << i;
+      EXPECT_LT(std::abs(scales[i]), 1.5) << i;
+      std::unique_ptr<ceres::CostFunction> ref(
+          PointDetectionResidual::Create(f.plate, f.pose, f.u[i], f.v[i], scales[i], blend));
+      double d, a0[12], a1[6], a2[6];
+      double* aj[3] = {a0, a1, a2};
+      ASSERT_TRUE(ref->Evaluate(params, &d, aj));
+      // The same root and arithmetic in another order: rounding only.
+      EXPECT_NEAR(r[i], d, 1e-9);
+      EXPECT_NEAR(r_only[i], d, 1e-9);
+      for (int c = 0; c < 12; ++c) EXPECT_NEAR(j0[i * 12 + c], a0[c], 1e-7 * (1 + std::abs(a0[c])));
+      for (int c = 0; c < 6; ++c) {
+        EXPECT_NEAR(j1[i * 6 + c], a1[c], 1e-9 * (1 + std::abs(a1[c])));
+        EXPECT_NEAR(j2[i * 6 + c], a2[c], 1e-9 * (1 + std::abs(a2[c])));
+      }
+      moved_points += std::abs(d) > 0.01 ? 1 : 0;
+    }
+    EXPECT_GT(moved_points, n / 2);  // the moved parameters leave real residuals to compare
+  }
+}
+
+// GradientChecker on the detection form: central differences re-solve every root, so this
+// checks the implicit derivative (s / e') de/dp against the residual itself.
+TEST(ProfileCostTest, DetectionFormGradientChecker) {
+  Fixture f;
+  const int n = static_cast<int>(f.u.size());
+  const double* params[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                             f.params.data() + kPlateOffset};
+  ProfileCost height(f.plate, f.pose, f.u.data(), f.v.data(), n, 1.0);
+  std::vector<double> scales(n);
+  height.DetectionScales(params, scales.data());
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-6;  // see GradientChecker above
+  for (const PointLoss& loss : {PointLoss::Squared(), PointLoss::Huber(0.05)}) {
+    ProfileCost cost(f.plate, f.pose, f.u.data(), f.v.data(), n, 1.0, loss, scales.data());
+    ceres::GradientChecker checker(&cost,
+                                   static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+    ceres::GradientChecker::ProbeResults results;
+    // Every probe re-solves the roots, which adds ~1e-10 of absolute error to the central
+    // differences; theta's column (theta at 0) is ~1e-7 on some points, so 1e-2 (measured:
+    // 2.3e-3 worst, every other component 7.1e-4 at most). A wrong chain-rule term is O(1).
+    EXPECT_TRUE(checker.Probe(params, 1e-2, &results)) << results.error_log;
+  }
+}
+
+// The point of the detection form: at the true parameters it is linear in the detection
+// noise, d = s delta, where the height residual is not (e = e' delta + e'' delta^2 / 2 + ...).
+// Noise-free detections (the simulator agrees with the chain to ~1e-9 mm) moved by a known
+// delta of +-0.8 px.
+TEST(ProfileCostTest, DetectionFormIsLinearInTheDetectionNoise) {
+  SimulationOptions o = SmallSimulation("detection-only", 9);
+  o.sigma_v_px = 0.0;
+  o.plan.resize(2);
+  o.plan[1] = {"tilted", 110.0, 10.0, 5.0};
+  const SimulationOutput sim = Simulate(o);
+  const Scan& scan = sim.scans.scans[1];
+  const Rigid3<double> pose = RigidFromPose(scan.poses[3].data());
+  const double* row = scan.Profile(3, o.width);
+  std::vector<uint16_t> u;
+  std::vector<double> v_true;
+  for (int c = 0; c < o.width; c += 5) {
+    if (std::isnan(row[c])) continue;
+    u.push_back(static_cast<uint16_t>(c));
+    v_true.push_back(row[c]);
+  }
+  const int n = static_cast<int>(u.size());
+  ASSERT_GT(n, 50);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-0.8, 0.8);
+  std::vector<double> delta(n), v(n);
+  for (int i = 0; i < n; ++i) {
+    delta[i] = noise(rng);
+    v[i] = v_true[i] + delta[i];
+  }
+  const PlateGeometry plate;
+  const double blend = 0.005;
+  const double* params[3] = {o.truth.data(), o.truth.data() + kHandEyeOffset,
+                             o.truth.data() + kPlateOffset};
+  ProfileCost height(plate, pose, u.data(), v.data(), n, blend);
+  std::vector<double> scales(n), d(n), e(n);
+  height.DetectionScales(params, scales.data());
+  ProfileCost detection(plate, pose, u.data(), v.data(), n, blend, PointLoss::Squared(),
+                        scales.data());
+  ASSERT_TRUE(detection.Evaluate(params, d.data(), nullptr));
+  ASSERT_TRUE(height.Evaluate(params, e.data(), nullptr));
+  double worst_detection = 0.0, worst_height = 0.0;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_TRUE(std::isfinite(scales[i]));
+    worst_detection = std::max(worst_detection, std::abs(d[i] - scales[i] * delta[i]));
+    worst_height = std::max(worst_height, std::abs(e[i] - scales[i] * delta[i]));
+  }
+  // The simulator's agreement with the chain (~1e-9 mm) and Newton's tolerance; measured
+  // 2.8e-12 mm. (A point inside a blend band, ~4 um wide at b = 0.005 mm, would add up to
+  // b/4; none of these lies in one.)
+  EXPECT_LT(worst_detection, 1e-8);
+  // The height residual's higher-order terms, which the detection form removes: measured
+  // 3.3e-3 mm here; 1e-4 keeps the test able to tell the two forms apart.
+  EXPECT_GT(worst_height, 1e-4);
+}
+
 }  // namespace
 }  // namespace lpcal

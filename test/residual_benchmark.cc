@@ -24,12 +24,13 @@ struct Data {
     SimulationOptions o = SmallSimulation("detection-only", 40);
     sim = Simulate(o);
     obs = BuildObservations(sim.scans, {}, {});
+    truth = o.truth;
     params = o.truth;
     params[kXSZ] += 0.2;  // off the optimum, as during a fit
   }
   SimulationOutput sim;
   Observations obs;
-  ParamVector params;
+  ParamVector truth, params;
   PlateGeometry plate;
 };
 
@@ -38,13 +39,26 @@ const Data& GetData() {
   return *data;
 }
 
-void ProfileKernel(benchmark::State& state, bool jacobian) {
+// The height form, or the detection form (scales at the truth, evaluated off it).
+void ProfileKernel(benchmark::State& state, bool jacobian, bool detection) {
   const Data& d = GetData();
   std::vector<std::unique_ptr<ProfileCost>> costs;
+  static const std::vector<double>* scales = [&d] {
+    auto* s = new std::vector<double>(d.obs.NumPoints());
+    const ParamVector& t = d.truth;
+    const double* at[3] = {t.data(), t.data() + kHandEyeOffset, t.data() + kPlateOffset};
+    for (const ProfileObservation& p : d.obs.profiles) {
+      ProfileCost(d.plate, p.base_from_flange, d.obs.u.data() + p.begin, d.obs.v.data() + p.begin,
+                  p.end - p.begin, 0.05)
+          .DetectionScales(at, s->data() + p.begin);
+    }
+    return s;
+  }();
   for (const ProfileObservation& p : d.obs.profiles) {
     costs.emplace_back(new ProfileCost(d.plate, p.base_from_flange, d.obs.u.data() + p.begin,
                                        d.obs.v.data() + p.begin, p.end - p.begin, 0.05,
-                                       PointLoss::Huber(0.15)));
+                                       PointLoss::Huber(0.15),
+                                       detection ? scales->data() + p.begin : nullptr));
   }
   ParamVector params = d.params;
   const double* blocks[3] = {params.data(), params.data() + kHandEyeOffset,
@@ -59,13 +73,20 @@ void ProfileKernel(benchmark::State& state, bool jacobian) {
   state.counters["points"] = static_cast<double>(d.obs.NumPoints());
 }
 
-void BM_ResidualOnly(benchmark::State& state) { ProfileKernel(state, false); }
-void BM_ResidualAndJacobian(benchmark::State& state) { ProfileKernel(state, true); }
+void BM_ResidualOnly(benchmark::State& state) { ProfileKernel(state, false, false); }
+void BM_ResidualAndJacobian(benchmark::State& state) { ProfileKernel(state, true, false); }
+void BM_DetectionResidualOnly(benchmark::State& state) { ProfileKernel(state, false, true); }
+void BM_DetectionResidualAndJacobian(benchmark::State& state) { ProfileKernel(state, true, true); }
 BENCHMARK(BM_ResidualOnly)->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_ResidualAndJacobian)
     ->Unit(benchmark::kMillisecond)
     ->Threads(1)
     ->Threads(2)
+    ->UseRealTime();
+BENCHMARK(BM_DetectionResidualOnly)->Unit(benchmark::kMillisecond)->Threads(1)->UseRealTime();
+BENCHMARK(BM_DetectionResidualAndJacobian)
+    ->Unit(benchmark::kMillisecond)
+    ->Threads(1)
     ->UseRealTime();
 
 // One Ceres evaluation (residuals + Jacobian) of the whole problem, blocks per profile (arg 0)
