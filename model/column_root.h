@@ -8,7 +8,9 @@
 // Newton's method from the detected row v0:
 //   v <- v - e(v) / e'(v),   e' = de/dv by a Jet over v,
 // until a step is below kColumnRootTolerancePx (the root is then v minus that step: Newton's
-// error after it is ~ (e''/2e') step^2, < 1e-12 px for this model's curvature). A step larger
+// error after it is ~ (e''/2e') step^2, ~1e-11 px with e''/e' of a few 1e-3 per px; the slope
+// returned is e' at the last iterate, within 1e-4 px of the root). Measured on a simulated profile:
+// 2 steps from detections within 0.08 px of the root, mostly 3 from 0.8 px. A step larger
 // than kColumnRootMaxStepPx, a total move beyond kColumnRootReachPx, a slope below
 // kColumnRootMinSlope mm/px or kColumnRootMaxSteps steps without convergence: no root (the
 // caller falls back to the height residual). On this set-up the laser ray is at most ~22 deg

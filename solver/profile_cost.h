@@ -11,8 +11,8 @@
 // measured on detection-only simulations: f and L several of their std too high, growing as
 // sigma_v^2. The detection form measures the deviation along v instead:
 //   v^_i(p)   the model's row for column u_i (model/column_root.h): e(p; u_i, v^_i) = 0
-//   d_i = s_i (v_i - v^_i(p)) + (s_i / e'_i) e(p; u_i, v^_i)       (the second term is ~1e-13:
-//             the last Newton correction, kept so that value and slope agree to first order)
+//   d_i = s_i (v_i - v^_i(p)) + (s_i / e'_i) e(p; u_i, v^_i)       (the second term is the
+//             last Newton correction, ~1e-11 mm, kept so that value and slope agree)
 //   dd_i/dp = (s_i / e'_i) de/dp at (u_i, v^_i),   e'_i = de/dv there     (implicit function)
 //   r_i = sign(d_i) sqrt(rho(d_i^2))
 // d_i = s_i delta_i at the true parameters: linear in the detection noise delta_i, so the
