@@ -73,6 +73,7 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   j["svd_threshold"] = o.svd_threshold;
   j["residual_std_mm"] = std::sqrt(c.s2_mm2);
   j["detection_std_mm"] = std::sqrt(c.sigma2_mm2);
+  j["detection_std_px"] = c.sigma_v_px;
   j["parameters"] = names;
   j["undetermined"] = undetermined;  // they carry a null direction: no std
   j["std_independent"] = std_ind;

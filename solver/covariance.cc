@@ -24,6 +24,8 @@ struct ScanSums {
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, 6);    // J^T J_eta over the scan
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6, 6);    // J_eta^T J_eta over the scan
   Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(P, P);  // sum_profiles (J^T G_j)(J^T G_j)^T
+  Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(P, P);   // sum s_i^2 a a^T
+  double s2 = 0.0;                                    // sum s_i^2
   double g2 = 0.0;                                    // sum |g|^2 (the jitter's trace)
   double sum_sq = 0.0;
   size_t points = 0;
@@ -47,7 +49,9 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     const ProfileCost cost(plate, po.base_from_flange, obs.u.data() + po.begin,
                            obs.v.data() + po.begin, n, surface, PointLoss::Gated(gate_mm),
                            detection ? scales.data() : nullptr);
-    if (detection) cost.DetectionScales(parameters, scales.data());
+    // s_i: the detection form's scale, and in either form the weight of the detection noise
+    // (de/dv at the root; the height residual moves by the same e' delta to first order).
+    cost.DetectionScales(parameters, scales.data());
     r.resize(n);
     j0.resize(n, kNumIntrinsics);
     j1.resize(n, kPoseSize);
@@ -75,6 +79,11 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       Eigen::Matrix<double, 6, 1> eta;
       eta << g, l.cross(g);
       out->H.noalias() += a * a.transpose();
+      if (std::isfinite(scales[i])) {  // no root (an outlier within the gate): no weight
+        const double s2 = scales[i] * scales[i];
+        out->Hs.noalias() += s2 * a * a.transpose();
+        out->s2 += s2;
+      }
       out->C.noalias() += a * eta.transpose();
       out->E.noalias() += eta * eta.transpose();
       D.noalias() += a * g.transpose();
@@ -111,8 +120,11 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   InformationSums sums;
   sums.H = Eigen::MatrixXd::Zero(P, P);
   sums.B = Eigen::MatrixXd::Zero(P, P);
+  sums.Hs = Eigen::MatrixXd::Zero(P, P);
   for (const ScanSums& s : per_scan) {  // in scan order: the same sums on any thread count
     sums.H += s.H;
+    sums.Hs += s.Hs;
+    sums.sum_s2 += s.s2;
     sums.B += s.C * u_diag.asDiagonal() * s.C.transpose() + uj2 * s.Jit;
     sums.trace_robot += (u_diag.asDiagonal() * s.E).trace() + uj2 * s.g2;
     sums.sum_sq += s.sum_sq;
@@ -137,13 +149,16 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
                          std::to_string(p) + " free parameters");
     return c;
   }
-  Eigen::MatrixXd H(p, p), B(p, p);
+  const bool weighted = sums.sum_s2 > 0.0;  // else homoscedastic: H_s = H
+  const Eigen::MatrixXd& Hs_all = weighted ? sums.Hs : sums.H;
+  Eigen::MatrixXd H(p, p), B(p, p), Hs(p, p);
   Eigen::VectorXd w(p);
   for (int a = 0; a < p; ++a) {
     w[a] = weights[c.params[a]];
     for (int b = 0; b < p; ++b) {
       H(a, b) = sums.H(c.params[a], c.params[b]);
       B(a, b) = sums.B(c.params[a], c.params[b]);
+      Hs(a, b) = Hs_all(c.params[a], c.params[b]);
     }
   }
   // The reported singular values: J scaled by the paper's weights.
@@ -199,10 +214,20 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   }
   // Detection part: what remains, at least 5 % of s^2 (the realized robot errors of 15
   // scans scatter by ~20 % about their expectation, so the difference is noisy; this part
-  // is small beside the robot's in C_rob whenever the robot matters).
-  const double sigma2 = std::max(0.05 * c.s2_mm2, (sums.sum_sq - robot_residual) / dof);
-  c.sigma2_mm2 = sigma2;
-  c.robot = sigma2 * H_pinv + H_pinv * B * H_pinv;
+  // is small beside the robot's in C_rob whenever the robot matters). In px^2 of v, over the
+  // weighted degrees of freedom sum s_i^2 - tr(H^+ H_s).
+  double sum_s2 = weighted ? sums.sum_s2 : static_cast<double>(sums.points);
+  double weighted_dof = sum_s2 - (H_pinv * Hs).trace();
+  if (!(weighted_dof > 0.0)) {  // every point its own parameter: no weights to tell apart
+    sum_s2 = static_cast<double>(sums.points);
+    weighted_dof = dof;
+    Hs = H;
+  }
+  const double sigma_v2 =
+      std::max(0.05 * c.s2_mm2 * dof, sums.sum_sq - robot_residual) / weighted_dof;
+  c.sigma_v_px = std::sqrt(sigma_v2);
+  c.sigma2_mm2 = sigma_v2 * sum_s2 / static_cast<double>(sums.points);
+  c.robot = sigma_v2 * H_pinv * Hs * H_pinv + H_pinv * B * H_pinv;
   c.computed = true;
   return c;
 }

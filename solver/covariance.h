@@ -23,11 +23,16 @@
 // -dr/d(X_BR, Y_BR, Z_BR): dr/dt = g, dr/domega = (P_B - o_S) x g. The least-squares
 // estimator that ignores eta (lpcal's) then errs by dp = -H^+ J^T (J_eta eta + eps), whose
 // covariance (linearized) is the sandwich
-//   C_rob = sigma^2 H^+ + H^+ B H^+,
+//   C_rob = sigma_v^2 H^+ H_s H^+ + H^+ B H^+,
 //   B = sum_k (J^T J_eta,k) U (J^T J_eta,k)^T + u_j^2 sum_profiles (J^T G_j)(J^T G_j)^T,
-// with sigma^2 the detection part of the residual variance, from
-//   E[r^T r] = sigma^2 (N - rank) + tr(U J_eta^T J_eta) - tr(H^+ B)
-// (at least 5 % of s^2: see the code).
+//   H_s = sum_i s_i^2 J_i^T J_i,   s_i = dr_i/dv (mm per px, the detection form's scale),
+// because the detection noise is in v: var r_i = sigma_v^2 s_i^2, and s_i varies 0.3-0.8 mm/px
+// between flats and groove walls (so sigma^2 H^+ would weight every point alike; measured at
+// full density, detection noise only: p2's std then 1.38 x its Monte Carlo spread). sigma_v^2
+// (px^2) is the detection part of the residuals, from
+//   E[r^T r] = sigma_v^2 (sum s_i^2 - tr(H^+ H_s)) + tr(U J_eta^T J_eta) - tr(H^+ B)
+// (at least 5 % of s^2: see the code). With no scales (sum s_i^2 = 0: sums built by hand)
+// H_s = H and sum s_i^2 = N, i.e. sigma^2 H^+.
 // This is what repeated calibrations under that robot show (tested against Monte Carlo);
 // C_ind is several times smaller when the robot's error dominates.
 #ifndef LPCAL_SOLVER_COVARIANCE_H_
@@ -53,6 +58,8 @@ constexpr double kDirectionComponent = 0.1;
 struct InformationSums {
   Eigen::MatrixXd H;       // J^T J                    (kNumParams^2)
   Eigen::MatrixXd B;       // the sandwich's middle    (kNumParams^2)
+  Eigen::MatrixXd Hs;      // sum s_i^2 J_i^T J_i      (kNumParams^2; empty: H)
+  double sum_s2 = 0;       // sum s_i^2 (mm^2/px^2; 0: homoscedastic, N)
   double trace_robot = 0;  // tr(U J_eta^T J_eta)
   double sum_sq = 0;       // sum r_i^2 (mm^2)
   size_t points = 0;       // N
@@ -67,7 +74,8 @@ struct CovarianceEstimate {
   size_t points = 0;
   int rank = 0;
   double s2_mm2 = 0.0;                         // residual variance s^2
-  double sigma2_mm2 = 0.0;                     // its detection part (robot model)
+  double sigma2_mm2 = 0.0;                     // its detection part (robot model), mean over points
+  double sigma_v_px = 0.0;                     // the detection noise in v (robot model)
   Eigen::VectorXd singular_values;             // of J_x (weighted), descending
   Eigen::VectorXd normalized_singular_values;  // of J_n (unit columns), descending
   Eigen::MatrixXd singular_vectors;            // columns: J_n's right singular vectors

@@ -148,6 +148,55 @@ TEST(CovarianceTest, ClusteredErrorsMatchMonteCarlo) {
   }
 }
 
+// Detection noise whose size varies from point to point, var r_i = sigma_v^2 s_i^2, with s_i
+// following one column of the design (in a calibration s_i is larger on the groove walls
+// that some parameters rely on more): the robot estimate's sigma_v^2 H^+ H_s H^+ matches the
+// spread of 2000 re-drawn fits (6 %, as above), where a common s^2 H^+ is measurably off
+// (measured: 0.98-1.00 of the spread against 0.63-1.05).
+TEST(CovarianceTest, HeteroscedasticDetectionMatchesMonteCarlo) {
+  const std::vector<int> free = {0, 3, 12, 20};
+  const LinearModel m = MakeModel(15, 40, free, 5);
+  const int N = static_cast<int>(m.A.rows());
+  Eigen::VectorXd s(N);
+  const double amax = m.A.col(free[0]).cwiseAbs().maxCoeff();
+  for (int i = 0; i < N; ++i) s[i] = 0.2 + 1.6 * std::abs(m.A(i, free[0])) / amax;
+  const double sigma_v = 0.1;
+  Eigen::MatrixXd Af(N, free.size());
+  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
+  const auto qr = Af.colPivHouseholderQr();
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const int draws = 2000;
+  Eigen::MatrixXd xs(draws, free.size());
+  Eigen::VectorXd first_r;
+  for (int d = 0; d < draws; ++d) {
+    Eigen::VectorXd y(N);
+    for (int i = 0; i < N; ++i) y[i] = s[i] * sigma_v * n01(rng);
+    const Eigen::VectorXd x = qr.solve(y);
+    xs.row(d) = x.transpose();
+    if (d == 0) first_r = y - Af * x;
+  }
+  InformationSums sums = Sums(m, first_r, Eigen::VectorXd::Zero(6));
+  sums.Hs = m.A.transpose() * s.cwiseAbs2().asDiagonal() * m.A;
+  sums.sum_s2 = s.squaredNorm();
+  UncertaintyOptions o;
+  o.u_robot_mm = o.u_robot_deg = o.u_jitter_mm = 0.0;
+  const CovarianceEstimate c = CovarianceFromInformation(sums, Flags(free), Ones(), o);
+  ASSERT_TRUE(c.computed);
+  // sigma_v from one realization's residuals: 600 points give it to ~3 % (measured 0.991).
+  EXPECT_NEAR(c.sigma_v_px / sigma_v, 1.0, 0.1);
+  const Eigen::RowVectorXd mean = xs.colwise().mean();
+  double worst_common = 0.0;
+  for (size_t a = 0; a < free.size(); ++a) {
+    const double mc = std::sqrt((xs.col(a).array() - mean[a]).square().sum() / (draws - 1));
+    EXPECT_NEAR(std::sqrt(c.robot(a, a)) / mc, 1.0, 0.06) << "parameter column " << free[a];
+    worst_common = std::max(worst_common, std::abs(std::sqrt(c.independent(a, a)) / mc - 1.0));
+  }
+  // The common-variance estimate is off by more than the 6 % tolerance somewhere, or this
+  // case would not tell the two apart.
+  EXPECT_GT(worst_common, 0.1);
+}
+
 // The same numbers as ceres::Covariance (DENSE_SVD) on a small calibration, where Ceres can
 // still form the dense Jacobian.
 TEST(CovarianceTest, MatchesCeresCovariance) {
