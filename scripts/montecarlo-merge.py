@@ -5,7 +5,12 @@ prints, over all their converged runs, with the same definitions (solver/monte_c
 spread = sample std of the errors, std = median of the reported stds, |e| < 3 std per run.
 Adds each mean error in standard errors (mean / (spread / sqrt(n))): a bias shows there.
   python3 scripts/montecarlo-merge.py a.json b.json ...
-Standard library only."""
+  python3 scripts/montecarlo-merge.py --std-from c.json a.json b.json
+With --std-from, the reported stds (their medians, and the 3-std count) come from the runs of
+that report only, the spreads from all: for a change of the covariance code alone, which
+leaves every estimate as it was (the script checks that the runs it shares with the others
+have the same values), so that a few re-run calibrations give the new std beside the spread
+of many. Standard library only."""
 import json
 import math
 import sys
@@ -19,19 +24,25 @@ def median(xs):
     return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
 
 
-def main(paths):
-    if not paths:
-        sys.exit("usage: montecarlo-merge.py REPORT.json [REPORT.json ...]")
-    reports = []
-    for path in paths:
-        try:
-            with open(path) as f:
-                r = json.load(f)
-        except (OSError, ValueError) as e:
-            sys.exit("%s: cannot be read: %s" % (path, e))
-        if r.get("format") != "lpcal-montecarlo/1":
-            sys.exit("%s: not an lpcal-montecarlo/1 report" % path)
-        reports.append((path, r))
+def load(path):
+    try:
+        with open(path) as f:
+            r = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit("%s: cannot be read: %s" % (path, e))
+    if r.get("format") != "lpcal-montecarlo/1":
+        sys.exit("%s: not an lpcal-montecarlo/1 report" % path)
+    return r
+
+
+def main(args):
+    std_from = None
+    if len(args) >= 2 and args[0] == "--std-from":
+        std_from = (args[1], load(args[1]))
+        args = args[2:]
+    if not args:
+        sys.exit("usage: montecarlo-merge.py [--std-from REPORT.json] REPORT.json [...]")
+    reports = [(path, load(path)) for path in args]
     key = ("mode", "preset", "profiles_per_scan")
     first_path, first = reports[0]
     for path, r in reports[1:]:
@@ -48,6 +59,20 @@ def main(paths):
             runs.append(run)
     ok = [run for run in runs if run["converged"]]
     n = len(ok)
+    std_runs = ok
+    if std_from:
+        path, r = std_from
+        for k in key:
+            if r.get(k) != first.get(k):
+                sys.exit("%s: %s is %r, not %r" % (path, k, r.get(k), first.get(k)))
+        by_seed = {run["seed"]: run for run in runs}
+        std_runs = [run for run in r["run_list"] if run["converged"]]
+        for run in std_runs:
+            other = by_seed.get(run["seed"])
+            if other is None or other["values"] != run["values"]:
+                sys.exit("%s: seed %d is not among the merged runs with the same values"
+                         % (path, run["seed"]))
+        print("std from the %d converged runs of %s" % (len(std_runs), path))
     print("%d of %d runs converged (%s, %s, %s profiles per scan, seeds %d-%d)"
           % (n, len(runs), first["mode"], first["preset"], first["profiles_per_scan"],
              min(seeds), max(seeds)))
@@ -59,11 +84,12 @@ def main(paths):
         errors = [run["values"][name] - run["truth"][name] for run in ok]
         mean = sum(errors) / n
         spread = math.sqrt(sum((e - mean) ** 2 for e in errors) / (n - 1))
-        s_rob = median(run["std_robot"].get(name) for run in ok)
-        s_ind = median(run["std_independent"].get(name) for run in ok)
-        within = sum(1 for run, e in zip(ok, errors)
+        s_rob = median(run["std_robot"].get(name) for run in std_runs)
+        s_ind = median(run["std_independent"].get(name) for run in std_runs)
+        within = sum(1 for run in std_runs
                      if run["std_robot"].get(name) is not None
-                     and abs(e) <= 3.0 * run["std_robot"][name]) / n
+                     and abs(run["values"][name] - run["truth"][name])
+                     <= 3.0 * run["std_robot"][name]) / len(std_runs)
         se = spread / math.sqrt(n)
         print("%-8s %14.3g %11.3g %11.3g %7.2f %11.3g %7.2f %8.0f%% %+8.2f"
               % (name, mean, spread, s_rob, s_rob / spread, s_ind, s_ind / spread,
