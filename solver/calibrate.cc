@@ -26,6 +26,16 @@ double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The final objective's residual form: the configured one for LM; Powell's merit is the
+// height deviation.
+ResidualForm FinalResidualForm(const CalibrationOptions& options) {
+  ResidualForm form = ResidualForm::kHeight;
+  if (options.method != "powell") {
+    CHECK(ResidualFormFromString(options.lm.final_stage_residual, &form));
+  }
+  return form;
+}
+
 class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
@@ -199,9 +209,8 @@ bool SolveLm(CalibrationProblem* cp, const CalibrationOptions& options, Clock::t
         obs.NumPoints() / static_cast<size_t>(std::max(1, options.lm.min_stage_points)));
     const int usable_stride = static_cast<int>(std::max<size_t>(1, std::min<size_t>(stride, most)));
     stage.profile_stride = usable_stride;
-    ResidualForm form = ResidualForm::kHeight;
-    if (last) CHECK(ResidualFormFromString(options.lm.final_stage_residual, &form));
-    stage.residual = last ? options.lm.final_stage_residual : "height";
+    const ResidualForm form = last ? FinalResidualForm(options) : ResidualForm::kHeight;
+    stage.residual = form == ResidualForm::kDetection ? "detection" : "height";
     std::unique_ptr<ceres::Problem> problem =
         cp->Build(surface, loss, usable_stride, plan[s].extrinsics_only, form);
 
@@ -380,14 +389,9 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& opti
     // plate to within a few micrometres of height).
     const Clock::time_point tu = Clock::now();
     const PlateSurface surface(options.lm.blend_schedule_mm.back());
-    // The final stage's residual form; Powell's objective is the height deviation.
-    ResidualForm form = ResidualForm::kHeight;
-    if (options.method != "powell") {
-      CHECK(ResidualFormFromString(options.lm.final_stage_residual, &form));
-    }
     const InformationSums sums =
-        AccumulateInformation(obs, result.values, options.plate, surface, dev.gate_mm, form,
-                              options.uncertainty, options.lm.threads);
+        AccumulateInformation(obs, result.values, options.plate, surface, dev.gate_mm,
+                              FinalResidualForm(options), options.uncertainty, options.lm.threads);
     result.covariance =
         CovarianceFromInformation(sums, options.optimize, options.weight, options.uncertainty);
     for (const std::string& w : result.covariance.warnings) result.warnings.push_back(w);

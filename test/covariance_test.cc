@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <functional>
 #include <random>
 
 #include "model/simulator.h"
@@ -107,6 +108,35 @@ TEST(CovarianceTest, LinearModelClosedForm) {
   EXPECT_LT((c.robot - c.independent).norm(), 1e-10 * expected.norm());
 }
 
+// `draws` least-squares fits over the `free` columns of A, of data y = draw(): each fit's
+// estimate (a row of xs), its sample std per column (spread), and the first fit's residuals.
+struct Refits {
+  Eigen::MatrixXd xs;
+  Eigen::VectorXd spread;
+  Eigen::VectorXd first_r;
+};
+
+Refits Refit(const Eigen::MatrixXd& A, const std::vector<int>& free, int draws,
+             const std::function<Eigen::VectorXd()>& draw) {
+  Eigen::MatrixXd Af(A.rows(), free.size());
+  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = A.col(free[a]);
+  const auto qr = Af.colPivHouseholderQr();
+  Refits f;
+  f.xs.resize(draws, free.size());
+  for (int d = 0; d < draws; ++d) {
+    const Eigen::VectorXd y = draw();
+    const Eigen::VectorXd x = qr.solve(y);
+    f.xs.row(d) = x.transpose();
+    if (d == 0) f.first_r = y - Af * x;
+  }
+  const Eigen::RowVectorXd mean = f.xs.colwise().mean();
+  f.spread.resize(free.size());
+  for (size_t a = 0; a < free.size(); ++a) {
+    f.spread[a] = std::sqrt((f.xs.col(a).array() - mean[a]).square().sum() / (draws - 1));
+  }
+  return f;
+}
+
 // Clustered errors: the robot estimate matches the spread of 2000 least-squares fits of
 // re-drawn data (each std to 6 %: 2000 draws give a std's std of 1.6 %), while the
 // independent estimate is far too small.
@@ -115,15 +145,9 @@ TEST(CovarianceTest, ClusteredErrorsMatchMonteCarlo) {
   const LinearModel m = MakeModel(15, 40, free, 3);
   const Eigen::VectorXd u = (Eigen::VectorXd(6) << 0.04, 0.04, 0.04, 0.01, 0.01, 0.01).finished();
   const double sigma = 0.05;
-  Eigen::MatrixXd Af(m.A.rows(), free.size());
-  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
-  const auto qr = Af.colPivHouseholderQr();
   std::mt19937_64 rng(4);
   std::normal_distribution<double> n01(0.0, 1.0);
-  const int draws = 2000;
-  Eigen::MatrixXd xs(draws, free.size());
-  Eigen::VectorXd first_r;
-  for (int d = 0; d < draws; ++d) {
+  const Refits fits = Refit(m.A, free, 2000, [&] {
     Eigen::VectorXd y(m.A.rows());
     for (int i = 0; i < y.size(); ++i) y[i] = sigma * n01(rng);
     for (size_t k = 0; k < m.Z.size(); ++k) {
@@ -131,18 +155,15 @@ TEST(CovarianceTest, ClusteredErrorsMatchMonteCarlo) {
       for (int j = 0; j < 6; ++j) eta[j] = std::sqrt(u[j]) * n01(rng);
       y.segment(k * m.per_cluster, m.per_cluster) += m.Z[k] * eta;
     }
-    const Eigen::VectorXd x = qr.solve(y);
-    xs.row(d) = x.transpose();
-    if (d == 0) first_r = y - Af * x;
-  }
+    return y;
+  });
   UncertaintyOptions o;
   // The analytic estimate from one realization's residuals, as a calibration has it.
   const CovarianceEstimate c =
-      CovarianceFromInformation(Sums(m, first_r, u), Flags(free), Ones(), o);
+      CovarianceFromInformation(Sums(m, fits.first_r, u), Flags(free), Ones(), o);
   ASSERT_TRUE(c.computed);
-  const Eigen::RowVectorXd mean = xs.colwise().mean();
   for (size_t a = 0; a < free.size(); ++a) {
-    const double mc = std::sqrt((xs.col(a).array() - mean[a]).square().sum() / (draws - 1));
+    const double mc = fits.spread[a];
     EXPECT_NEAR(std::sqrt(c.robot(a, a)) / mc, 1.0, 0.06) << "parameter column " << free[a];
     EXPECT_LT(std::sqrt(c.independent(a, a)) / mc, 0.6) << "parameter column " << free[a];
   }
@@ -161,22 +182,14 @@ TEST(CovarianceTest, HeteroscedasticDetectionMatchesMonteCarlo) {
   const double amax = m.A.col(free[0]).cwiseAbs().maxCoeff();
   for (int i = 0; i < N; ++i) s[i] = 0.2 + 1.6 * std::abs(m.A(i, free[0])) / amax;
   const double sigma_v = 0.1;
-  Eigen::MatrixXd Af(N, free.size());
-  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
-  const auto qr = Af.colPivHouseholderQr();
   std::mt19937_64 rng(6);
   std::normal_distribution<double> n01(0.0, 1.0);
-  const int draws = 2000;
-  Eigen::MatrixXd xs(draws, free.size());
-  Eigen::VectorXd first_r;
-  for (int d = 0; d < draws; ++d) {
+  const Refits fits = Refit(m.A, free, 2000, [&] {
     Eigen::VectorXd y(N);
     for (int i = 0; i < N; ++i) y[i] = s[i] * sigma_v * n01(rng);
-    const Eigen::VectorXd x = qr.solve(y);
-    xs.row(d) = x.transpose();
-    if (d == 0) first_r = y - Af * x;
-  }
-  InformationSums sums = Sums(m, first_r, Eigen::VectorXd::Zero(6));
+    return y;
+  });
+  InformationSums sums = Sums(m, fits.first_r, Eigen::VectorXd::Zero(6));
   sums.Hs = m.A.transpose() * s.cwiseAbs2().asDiagonal() * m.A;
   sums.sum_s2 = s.squaredNorm();
   UncertaintyOptions o;
@@ -185,10 +198,9 @@ TEST(CovarianceTest, HeteroscedasticDetectionMatchesMonteCarlo) {
   ASSERT_TRUE(c.computed);
   // sigma_v from one realization's residuals: 600 points give it to ~3 % (measured 0.991).
   EXPECT_NEAR(c.sigma_v_px / sigma_v, 1.0, 0.1);
-  const Eigen::RowVectorXd mean = xs.colwise().mean();
   double worst_common = 0.0;
   for (size_t a = 0; a < free.size(); ++a) {
-    const double mc = std::sqrt((xs.col(a).array() - mean[a]).square().sum() / (draws - 1));
+    const double mc = fits.spread[a];
     EXPECT_NEAR(std::sqrt(c.robot(a, a)) / mc, 1.0, 0.06) << "parameter column " << free[a];
     worst_common = std::max(worst_common, std::abs(std::sqrt(c.independent(a, a)) / mc - 1.0));
   }

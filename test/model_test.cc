@@ -64,16 +64,23 @@ TEST(ProfilometerTest, PrincipalPointMapsToSensorOrigin) {
   EXPECT_NEAR(p[kL] / std::tan(p[kAlpha] * kDegToRad), 139.6, 0.05);
 }
 
-TEST(ProfilometerTest, HandComputedPoint) {
+// A sensor whose chain is easy by hand: alpha 45 deg (tan = 1), L 100, dU / f = dV / f =
+// 0.001, no distortion, theta 0.
+ParamVector HandComputedSensor() {
   ParamVector p = DefaultParamValues();
   p[kF] = 8.0;
   p[kCU] = 329.0;
   p[kCV] = 247.0;
-  p[kAlpha] = 45.0;  // tan = 1
+  p[kAlpha] = 45.0;
   p[kL] = 100.0;
   p[kTheta] = 0.0;
   p[kK1] = p[kK2] = p[kP1] = p[kP2] = 0.0;
-  p[kDU] = p[kDV] = 0.008;  // dU / f = 0.001
+  p[kDU] = p[kDV] = 0.008;
+  return p;
+}
+
+TEST(ProfilometerTest, HandComputedPoint) {
+  ParamVector p = HandComputedSensor();
   // u = 429, v = 147: x = 0.1, y = -0.1; u_N = -0.1, v_N = 0.1.
   // Z_C = 100 / 1.1 = 90.909..., X_C = 9.0909..., Y_C = 9.0909...
   // P' = (X_C, Y_C, Z_C - 100); Ry(45): X_S = (X_C + Z_C - 100)/sqrt2 = 0,
@@ -164,8 +171,8 @@ TEST(TransformChainTest, HandComputedChain) {
   EXPECT_NEAR(PlateDeviation(g, pr, 0.0), -16.5, 1e-12);
 }
 
-// The model's row for a column, on the flat top, by hand. HandComputedPoint's sensor (alpha
-// 45 deg, L 100, dV/f 0.001): v_N = -(v - cV) dV/f and, with tan = 1,
+// The model's row for a column, on the flat top, by hand. HandComputedSensor (alpha 45 deg,
+// L 100, dV/f 0.001): v_N = -(v - cV) dV/f and, with tan = 1,
 //   Z_S(v_N) = L cos(a) (1 - v_N) / (1 + v_N) - L cos(a) / tan(a) = (100/sqrt2) (-2 v_N / (1 +
 //   v_N)).
 // The plate {R} translated by (12.5, 3.5, t_z) from {S} with t_z = -Z_S(0.1) = 18.1818/sqrt2:
@@ -173,15 +180,7 @@ TEST(TransformChainTest, HandComputedChain) {
 // (12.5, 9.0909 + 3.5), clear of every groove. e = -Z_R, so e' = -dZ_S/dv =
 // -(100/sqrt2) 2 / (1 + v_N)^2 * 0.001 = -0.2 / (sqrt2 * 1.21) mm/px.
 TEST(ColumnRootTest, HandComputedFlatTop) {
-  ParamVector p = DefaultParamValues();
-  p[kF] = 8.0;
-  p[kCU] = 329.0;
-  p[kCV] = 247.0;
-  p[kAlpha] = 45.0;
-  p[kL] = 100.0;
-  p[kTheta] = 0.0;
-  p[kK1] = p[kK2] = p[kP1] = p[kP2] = 0.0;
-  p[kDU] = p[kDV] = 0.008;
+  const ParamVector p = HandComputedSensor();
   Rigid3<double> plate_from_sensor = RigidFromPose(std::array<double, 6>{}.data());
   plate_from_sensor.t[0] = 12.5;
   plate_from_sensor.t[1] = 3.5;
@@ -191,11 +190,15 @@ TEST(ColumnRootTest, HandComputedFlatTop) {
   for (double v0 : {147.0, 150.0, 140.0, 160.0}) {
     const ColumnRoot root = FindColumnRoot(g, smooth, p.data(), plate_from_sensor, 429.0, v0);
     ASSERT_TRUE(root.found) << v0;
-    // Newton's last step is < 1e-6 px and its error ~ (e''/2e') step^2: far below 1e-9.
+    // Newton's last step is < 1e-4 px and its error ~ (e''/2e') step^2 with e''/e' ~ 2e-3
+    // per px here: ~1e-11 px, far below 1e-9.
     EXPECT_NEAR(root.v, 147.0, 1e-9) << v0;
-    // e' at the last iterate, within 1e-6 px of the root: relative 1e-6 or better.
+    // e' at the last iterate, within 1e-4 px of the root: relative ~2e-7, i.e. ~2e-8 mm/px
+    // (measured 5e-9 at most, from 13 px off).
     EXPECT_NEAR(root.slope, -0.2 / (std::sqrt(2.0) * 1.21), 1e-7) << v0;
-    EXPECT_LE(root.steps, 6) << v0;
+    // Quadratic convergence: 1 step from the root itself, 3 from 3-13 px off (measured);
+    // 4 leaves one step of margin, a linear convergence (a wrong slope) would need ~10.
+    EXPECT_LE(root.steps, 4) << v0;
   }
   // Beyond the reach (40 px from the detection) there is no root to report.
   EXPECT_FALSE(FindColumnRoot(g, smooth, p.data(), plate_from_sensor, 429.0, 207.0).found);

@@ -14,22 +14,24 @@
 namespace lpcal {
 namespace {
 
-// One simulated profile crossing grooves, at parameters a little off the truth so that
-// points sit on walls, bottoms, flats and blend zones.
+// One simulated profile crossing grooves (every column_step-th column), at parameters a
+// little off the truth so that points sit on walls, bottoms, flats and blend zones.
 struct Fixture {
-  Fixture() {
+  explicit Fixture(double sigma_v_px = 0.1, int column_step = 7) {
     SimulationOptions o = SmallSimulation("detection-only", 9);
+    o.sigma_v_px = sigma_v_px;
     o.plan.resize(2);
     o.plan[1] = {"tilted", 110.0, 10.0, 5.0};
     const SimulationOutput sim = Simulate(o);
     const Scan& scan = sim.scans.scans[1];
     pose = RigidFromPose(scan.poses[3].data());
     const double* row = scan.Profile(3, o.width);
-    for (int c = 0; c < o.width; c += 7) {
+    for (int c = 0; c < o.width; c += column_step) {
       if (std::isnan(row[c])) continue;
       u.push_back(static_cast<uint16_t>(c));
       v.push_back(row[c]);
     }
+    truth = o.truth;
     params = o.truth;
     params[kXSZ] += 0.7;
     params[kRZSZ] += 0.3;
@@ -40,9 +42,27 @@ struct Fixture {
   Rigid3<double> pose;
   std::vector<uint16_t> u;
   std::vector<double> v;
-  ParamVector params;
+  ParamVector truth, params;
   PlateGeometry plate;
 };
+
+// Row i of a profile cost's residuals and Jacobians against a per-point reference functor
+// at the same parameters: the same arithmetic in another order, so rounding only.
+void ExpectRowMatchesReference(const ceres::CostFunction& ref, const double* const* params, int i,
+                               const std::vector<double>& r, const std::vector<double>& r_only,
+                               const std::vector<double>& j0, const std::vector<double>& j1,
+                               const std::vector<double>& j2, double* value) {
+  double a0[12], a1[6], a2[6];
+  double* aj[3] = {a0, a1, a2};
+  ASSERT_TRUE(ref.Evaluate(params, value, aj));
+  EXPECT_NEAR(r[i], *value, 1e-9);
+  EXPECT_NEAR(r_only[i], *value, 1e-9);
+  for (int c = 0; c < 12; ++c) EXPECT_NEAR(j0[i * 12 + c], a0[c], 1e-7 * (1 + std::abs(a0[c])));
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_NEAR(j1[i * 6 + c], a1[c], 1e-9 * (1 + std::abs(a1[c])));
+    EXPECT_NEAR(j2[i * 6 + c], a2[c], 1e-9 * (1 + std::abs(a2[c])));
+  }
+}
 
 TEST(ProfileCostTest, MatchesPointResidualValuesAndJacobians) {
   Fixture f;
@@ -60,17 +80,8 @@ TEST(ProfileCostTest, MatchesPointResidualValuesAndJacobians) {
     for (int i = 0; i < n; ++i) {
       std::unique_ptr<ceres::CostFunction> ref(
           PointResidual::Create(f.plate, f.pose, f.u[i], f.v[i], blend));
-      double e, a0[12], a1[6], a2[6];
-      double* aj[3] = {a0, a1, a2};
-      ASSERT_TRUE(ref->Evaluate(params, &e, aj));
-      // Same arithmetic up to the order of operations: agreement to rounding.
-      EXPECT_NEAR(r[i], e, 1e-9);
-      EXPECT_NEAR(r_only[i], e, 1e-9);
-      for (int c = 0; c < 12; ++c) EXPECT_NEAR(j0[i * 12 + c], a0[c], 1e-7 * (1 + std::abs(a0[c])));
-      for (int c = 0; c < 6; ++c) {
-        EXPECT_NEAR(j1[i * 6 + c], a1[c], 1e-9 * (1 + std::abs(a1[c])));
-        EXPECT_NEAR(j2[i * 6 + c], a2[c], 1e-9 * (1 + std::abs(a2[c])));
-      }
+      double e;
+      ExpectRowMatchesReference(*ref, params, i, r, r_only, j0, j1, j2, &e);
     }
   }
 }
@@ -189,17 +200,8 @@ TEST(ProfileCostTest, DetectionFormMatchesReference) {
       EXPECT_LT(std::abs(scales[i]), 1.5) << i;
       std::unique_ptr<ceres::CostFunction> ref(
           PointDetectionResidual::Create(f.plate, f.pose, f.u[i], f.v[i], scales[i], blend));
-      double d, a0[12], a1[6], a2[6];
-      double* aj[3] = {a0, a1, a2};
-      ASSERT_TRUE(ref->Evaluate(params, &d, aj));
-      // The same root and arithmetic in another order: rounding only.
-      EXPECT_NEAR(r[i], d, 1e-9);
-      EXPECT_NEAR(r_only[i], d, 1e-9);
-      for (int c = 0; c < 12; ++c) EXPECT_NEAR(j0[i * 12 + c], a0[c], 1e-7 * (1 + std::abs(a0[c])));
-      for (int c = 0; c < 6; ++c) {
-        EXPECT_NEAR(j1[i * 6 + c], a1[c], 1e-9 * (1 + std::abs(a1[c])));
-        EXPECT_NEAR(j2[i * 6 + c], a2[c], 1e-9 * (1 + std::abs(a2[c])));
-      }
+      double d;  // the same root as the cost's
+      ExpectRowMatchesReference(*ref, params, i, r, r_only, j0, j1, j2, &d);
       moved_points += std::abs(d) > 0.01 ? 1 : 0;
     }
     EXPECT_GT(moved_points, n / 2);  // the moved parameters leave real residuals to compare
@@ -235,21 +237,9 @@ TEST(ProfileCostTest, DetectionFormGradientChecker) {
 // Noise-free detections (the simulator agrees with the chain to ~1e-9 mm) moved by a known
 // delta of +-0.8 px.
 TEST(ProfileCostTest, DetectionFormIsLinearInTheDetectionNoise) {
-  SimulationOptions o = SmallSimulation("detection-only", 9);
-  o.sigma_v_px = 0.0;
-  o.plan.resize(2);
-  o.plan[1] = {"tilted", 110.0, 10.0, 5.0};
-  const SimulationOutput sim = Simulate(o);
-  const Scan& scan = sim.scans.scans[1];
-  const Rigid3<double> pose = RigidFromPose(scan.poses[3].data());
-  const double* row = scan.Profile(3, o.width);
-  std::vector<uint16_t> u;
-  std::vector<double> v_true;
-  for (int c = 0; c < o.width; c += 5) {
-    if (std::isnan(row[c])) continue;
-    u.push_back(static_cast<uint16_t>(c));
-    v_true.push_back(row[c]);
-  }
+  const Fixture f(0.0, 5);
+  const std::vector<uint16_t>& u = f.u;
+  const std::vector<double>& v_true = f.v;
   const int n = static_cast<int>(u.size());
   ASSERT_GT(n, 50);
   std::mt19937 rng(7);
@@ -259,14 +249,13 @@ TEST(ProfileCostTest, DetectionFormIsLinearInTheDetectionNoise) {
     delta[i] = noise(rng);
     v[i] = v_true[i] + delta[i];
   }
-  const PlateGeometry plate;
   const double blend = 0.005;
-  const double* params[3] = {o.truth.data(), o.truth.data() + kHandEyeOffset,
-                             o.truth.data() + kPlateOffset};
-  ProfileCost height(plate, pose, u.data(), v.data(), n, blend);
+  const double* params[3] = {f.truth.data(), f.truth.data() + kHandEyeOffset,
+                             f.truth.data() + kPlateOffset};
+  ProfileCost height(f.plate, f.pose, u.data(), v.data(), n, blend);
   std::vector<double> scales(n), d(n), e(n);
   height.DetectionScales(params, scales.data());
-  ProfileCost detection(plate, pose, u.data(), v.data(), n, blend, PointLoss::Squared(),
+  ProfileCost detection(f.plate, f.pose, u.data(), v.data(), n, blend, PointLoss::Squared(),
                         scales.data());
   ASSERT_TRUE(detection.Evaluate(params, d.data(), nullptr));
   ASSERT_TRUE(height.Evaluate(params, e.data(), nullptr));
