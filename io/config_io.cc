@@ -145,6 +145,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     Section s(r, j["gate"], "gate");
     s.ReadNumber("max_dz_mm", &o->gate.max_dz_mm);
     s.ReadNumber("max_dzf", &o->gate.max_dzf);
+    s.ReadNumber("max_rejected_fraction", &o->gate.max_rejected_fraction);
     s.Finish();
   }
   if (j.contains("clipping")) {
@@ -186,6 +187,8 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadEnum("linear_solver", &lm.linear_solver);
     s.ReadInteger("threads", &lm.threads);
     s.ReadBool("dev_every_iteration", &lm.dev_every_iteration);
+    s.ReadBool("pitch_shift_search", &lm.pitch_shift_search);
+    s.ReadInteger("max_pitch_shift_reruns", &lm.max_pitch_shift_reruns);
     if (const ojson* pj = s.Child("powell")) {
       Section ps(r, *pj, s.Place("powell"));
       PowellCalibrationOptions& po = o->powell;
@@ -340,7 +343,9 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                 {"depth_mm", o.plate.depth},
                 {"central_radius_mm", o.plate.central_radius},
                 {"central_depth_mm", o.plate.central_depth}};
-  j["gate"] = {{"max_dz_mm", o.gate.max_dz_mm}, {"max_dzf", o.gate.max_dzf}};
+  j["gate"] = {{"max_dz_mm", o.gate.max_dz_mm},
+               {"max_dzf", o.gate.max_dzf},
+               {"max_rejected_fraction", o.gate.max_rejected_fraction}};
   j["clipping"] = {{"first_profiles", o.clip.first_profiles},
                    {"last_profiles", o.clip.last_profiles},
                    {"left_columns", o.clip.left_columns},
@@ -368,6 +373,8 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"linear_solver", ToString(o.lm.linear_solver)},
                  {"threads", o.lm.threads},
                  {"dev_every_iteration", o.lm.dev_every_iteration},
+                 {"pitch_shift_search", o.lm.pitch_shift_search},
+                 {"max_pitch_shift_reruns", o.lm.max_pitch_shift_reruns},
                  {"powell",
                   {{"max_iterations", o.powell.max_iterations},
                    {"dev_tolerance", o.powell.dev_tolerance},

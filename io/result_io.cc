@@ -212,11 +212,22 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                       {"evaluations", s.evaluations},
                       {"dev_mm", NumberOrNull(s.dev_mm)}});
   }
+  ojson shift_searches = ojson::array();  // solver/pitch_shift.h
+  for (const ShiftSearchRecord& s : r.shift_searches) {
+    shift_searches.push_back({{"after_stage", s.stage},
+                              {"best_shift_pitches", {s.shift_x, s.shift_y}},
+                              {"share_beyond_cap_in_place", s.score_current},
+                              {"share_beyond_cap_at_best", s.score_best},
+                              {"points", s.points},
+                              {"applied", s.applied},
+                              {"ambiguous", s.ambiguous}});
+  }
   j["solver"] = {{"method", ToString(r.method)},
                  {"iterations", r.iterations},
                  {"evaluations", r.evaluations},
                  {"jacobian_evaluations", r.jacobian_evaluations},
-                 {"stages", stages}};
+                 {"stages", stages},
+                 {"shift_searches", shift_searches}};
   ojson history = ojson::array();
   for (const IterationRecord& h : r.history) {
     history.push_back({{"method", ToString(h.method)},

@@ -78,7 +78,8 @@ std::string RefusalOfData(const ScanSet& scans, const Observations& obs,
   return "";
 }
 
-// The warnings on the final DEV; true if DEV is within DEV_max.
+// The warnings on the final DEV; true if DEV is within DEV_max and the gate rejected at most
+// gate.max_rejected_fraction of the points.
 bool JudgeDev(const DevSummary& dev, const CalibrationOptions& options,
               std::vector<std::string>* warnings) {
   const bool dev_ok = std::isfinite(dev.dev_mm) && dev.dev_mm <= options.dev_max_mm;
@@ -93,14 +94,23 @@ bool JudgeDev(const DevSummary& dev, const CalibrationOptions& options,
       dev.accepted + dev.rejected > 0
           ? static_cast<double>(dev.rejected) / static_cast<double>(dev.accepted + dev.rejected)
           : 1.0;
-  if (rejected_fraction > 0.05) {
+  const bool share_ok = rejected_fraction <= options.gate.max_rejected_fraction;
+  if (!share_ok) {
+    std::ostringstream w;
+    w << "not converged: the outlier gate rejected " << 100.0 * rejected_fraction
+      << " % of the points (gate.max_rejected_fraction "
+      << 100.0 * options.gate.max_rejected_fraction
+      << " %): the fit is in a wrong minimum (check the initial plate and hand-eye poses), or "
+         "the scans contain much that is not the plate (clip it)";
+    warnings->push_back(w.str());
+  } else if (rejected_fraction > 0.05) {
     std::ostringstream w;
     w << "the outlier gate rejected " << 100.0 * rejected_fraction
       << " % of the points (more than 5 %): the fit may be in a wrong minimum, or the scans "
          "contain much that is not the plate (clip it)";
     warnings->push_back(w.str());
   }
-  return dev_ok;
+  return dev_ok && share_ok;
 }
 
 // The uncertainty at the solution, on the final stage's surface and gate (Powell's too: the
@@ -178,6 +188,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   result.values = outcome.values;
   result.cancelled = outcome.cancelled;
   result.stages = std::move(outcome.stages);
+  result.shift_searches = std::move(outcome.shift_searches);
   result.history = std::move(outcome.history);
   for (std::string& w : outcome.warnings) result.warnings.push_back(std::move(w));
   result.iterations = outcome.iterations;

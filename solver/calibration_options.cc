@@ -73,6 +73,8 @@ std::string CalibrationOptions::Check(bool require_free) const {
   if (!plate_error.empty()) err << plate_error;
   if (!(gate.max_dz_mm > 0.0) || !(gate.max_dzf > 0.0))
     err << "gate: max_dz_mm and max_dzf must be > 0; ";
+  if (!(gate.max_rejected_fraction > 0.0 && gate.max_rejected_fraction <= 1.0))
+    err << "gate.max_rejected_fraction must be in (0, 1]; ";
   if (clip.first_profiles < 0 || clip.last_profiles < 0 || clip.left_columns < 0 ||
       clip.right_columns < 0) {
     err << "clipping: counts must be >= 0; ";
@@ -116,6 +118,7 @@ std::string CalibrationOptions::Check(bool require_free) const {
     err << "solver: Huber scale settings must be positive; ";
   }
   if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";
+  if (lm.max_pitch_shift_reruns < 0) err << "solver.max_pitch_shift_reruns must be >= 0; ";
   if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||
       !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0) ||
       !(lm.coarse_stage_function_tolerance > 0.0)) {

@@ -20,6 +20,11 @@ namespace lpcal {
 struct GateOptions {
   double max_dz_mm = 1.0;
   double max_dzf = 5.0;
+  // A fit whose final gate rejects more than this share of the points is not converged (exit
+  // 1): a wrong minimum (the plate a pitch over left 12-26 % beyond the gate, issue 13's
+  // measurements), or data that is not the plate. 0.25 is 2.5x the 10 % of gross outliers a
+  // calibration must survive.
+  double max_rejected_fraction = 0.25;
 };
 
 // The paper's clipping: profiles dropped at the start and end of every scan, columns at the
@@ -90,6 +95,11 @@ struct LmOptions {
   LinearSolver linear_solver = LinearSolver::kDenseNormalCholesky;
   int threads = 0;                  // 0: all cores
   bool dev_every_iteration = true;  // exact DEV in the per-iteration log (one extra pass)
+  // After every blend stage, the plate's whole-pitch shifts are scored (solver/pitch_shift.h)
+  // and a clearly better one is taken and the stage run again from it (at most
+  // max_pitch_shift_reruns times in one solve). Needs X_BR, Y_BR and Z_BR free.
+  bool pitch_shift_search = true;
+  int max_pitch_shift_reruns = 4;
 };
 
 // The paper's optimizer (section 4.3, solver/powell_calibration.h): Powell's method on the

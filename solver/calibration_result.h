@@ -54,6 +54,17 @@ struct StageRecord {
   double seconds_minimizer = 0.0;
 };
 
+// One search of the plate's whole-pitch shifts (solver/pitch_shift.h) after an LM stage.
+struct ShiftSearchRecord {
+  int stage = 0;
+  int shift_x = 0, shift_y = 0;  // the best shift, in pitches along X_R, Y_R
+  double score_current = 0.0;    // share-equivalent of points beyond the cap, in place
+  double score_best = 0.0;       // the same at the best shift
+  size_t points = 0;
+  bool applied = false;  // the plate was moved and the stage run again
+  bool ambiguous = false;
+};
+
 struct CalibrationResult {
   bool converged = false;
   bool cancelled = false;  // stopped on request (Ctrl-C) before the end
@@ -79,6 +90,7 @@ struct CalibrationResult {
   long evaluations = 0;
   long jacobian_evaluations = 0;
   std::vector<StageRecord> stages;
+  std::vector<ShiftSearchRecord> shift_searches;  // LM: every pitch-shift search, in order
   std::vector<IterationRecord> history;
   // At the solution (options.uncertainty): the parameters' covariance and what the data
   // cannot tell apart. Not computed when the fit was refused or interrupted.

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "solver/deviation.h"
+#include "solver/pitch_shift.h"
 #include "solver/profile_cost.h"
 
 namespace lpcal {
@@ -184,7 +185,10 @@ MethodOutcome RunLm(const Observations& obs, const CalibrationOptions& options,
   CalibrationProblem cp(obs, options);
   // The final stage's gate comes from the DEV after the stage before it (or at the start).
   DevSummary dev = context.initial_dev;
-  for (size_t s = 0; s < plan.size() && outcome.usable && !outcome.cancelled; ++s) {
+  const bool shift_search = options.lm.pitch_shift_search && PitchShiftApplies(options.optimize);
+  int reruns = 0;
+  for (size_t s = 0, next = 1; s < plan.size() && outcome.usable && !outcome.cancelled;
+       s = next++) {
     const double t_stage = context.Seconds();
     const LmStage& ls = plan[s];
     StageRecord stage;
@@ -260,6 +264,44 @@ MethodOutcome RunLm(const Observations& obs, const CalibrationOptions& options,
     stage.seconds_linear_solver = summary.linear_solver_time_in_seconds;
     stage.seconds_minimizer = summary.minimizer_time_in_seconds;
     outcome.stages.push_back(stage);
+    // The plate a whole pitch (or more) over: move it and run the stage again.
+    if (shift_search && !ls.extrinsics_only && outcome.usable && !outcome.cancelled) {
+      PitchShiftOptions po;
+      po.cap_mm = options.gate.max_dz_mm;
+      const PitchShiftResult shift =
+          SearchPitchShifts(obs, cp.values(), options.plate, po, threads);
+      ShiftSearchRecord record;
+      record.stage = static_cast<int>(s);
+      record.shift_x = shift.shift_x;
+      record.shift_y = shift.shift_y;
+      record.score_current = shift.score_current;
+      record.score_best = shift.score_best;
+      record.points = shift.points;
+      record.ambiguous = shift.ambiguous;
+      record.applied = shift.Moves() && reruns < options.lm.max_pitch_shift_reruns;
+      outcome.shift_searches.push_back(record);
+      if (record.applied) {
+        ++reruns;
+        cp.set_values(
+            ShiftPlateByPitches(cp.values(), options.plate, shift.shift_x, shift.shift_y));
+        dev = ExactDev(obs, cp.values(), options);
+        next = s;  // the same stage again, from the moved plate
+      } else if (ls.is_final && shift.Moves()) {
+        outcome.converged = false;
+        outcome.warnings.push_back(
+            "not converged: the plate fits better " + std::to_string(shift.shift_x) + ", " +
+            std::to_string(shift.shift_y) + " pitches over (X_R, Y_R) after " +
+            std::to_string(reruns) + " moves already (" + shift.Describe() +
+            "): check the initial plate and hand-eye poses");
+      } else if (ls.is_final && shift.ambiguous) {
+        outcome.warnings.push_back(
+            "the plate's place along its groove period is ambiguous: no scan sees a central "
+            "groove or an edge well enough to tell whole-pitch shifts apart (" +
+            shift.Describe() +
+            "); X_BR, Y_BR may be whole pitches off, the intrinsics and the hand-eye are not "
+            "affected; scan across the central grooves");
+      }
+    }
   }
   outcome.values = cp.values();
   if (!outcome.stages.empty()) outcome.dev = dev;  // at the values after the last stage run

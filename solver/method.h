@@ -35,6 +35,7 @@ struct MethodOutcome {
   bool converged = false;  // the method's own stop rule was met
   bool cancelled = false;  // stopped through MethodContext::cancel
   std::vector<StageRecord> stages;
+  std::vector<ShiftSearchRecord> shift_searches;
   std::vector<IterationRecord> history;
   std::vector<std::string> warnings;
   // The reported DEV (exact plate, the configuration's gate) at `values`, when the method

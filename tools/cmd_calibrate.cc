@@ -80,6 +80,15 @@ int RunCalibrate(int argc, char** argv) {
       result.gate_mm);
   std::printf("%d iterations in %zu stages, %.1f s\n", result.iterations, result.stages.size(),
               result.seconds_total);
+  for (const ShiftSearchRecord& s : result.shift_searches) {
+    if (s.applied) {
+      std::printf(
+          "after stage %d the plate fitted better %d, %d pitches over (X_R, Y_R): moved it "
+          "(score, the share-equivalent of points beyond max_dz: %.4f -> %.4f) and ran the stage "
+          "again\n",
+          s.stage + 1, s.shift_x, s.shift_y, s.score_current, s.score_best);
+    }
+  }
   for (const std::string& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("%s; wrote %s\n", result.converged ? "converged" : "NOT CONVERGED", out_path.c_str());
   if (!report_path.empty() || !ply_path.empty()) {

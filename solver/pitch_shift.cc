@@ -1,0 +1,107 @@
+#include "solver/pitch_shift.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "model/transform_chain.h"
+
+namespace lpcal {
+
+bool PitchShiftApplies(const ParamFlags& free) {
+  return free[kPlateOffset + 0] && free[kPlateOffset + 1] && free[kPlateOffset + 2];
+}
+
+std::string PitchShiftResult::Describe() const {
+  std::ostringstream s;
+  s << "plate shift (" << shift_x << ", " << shift_y << ") pitches: share beyond the cap "
+    << score_best << " against " << score_current << " in place, over " << points << " points";
+  if (ambiguous) s << " (ambiguous: another shift scores within the margin)";
+  return s.str();
+}
+
+PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& values,
+                                   const PlateGeometry& plate, const PitchShiftOptions& options,
+                                   int threads) {
+  PitchShiftResult result;
+  if (obs.profiles.empty() || obs.NumPoints() == 0) return result;
+  result.searched = true;
+  const size_t stride =
+      std::max<size_t>(1, (obs.NumPoints() + options.max_points - 1) / options.max_points);
+  // Plate-frame points of every stride-th profile, computed once.
+  std::vector<size_t> chosen;
+  for (size_t k = 0; k < obs.profiles.size(); k += stride) chosen.push_back(k);
+  std::vector<size_t> offset(chosen.size() + 1, 0);
+  for (size_t j = 0; j < chosen.size(); ++j) {
+    const ProfileObservation& po = obs.profiles[chosen[j]];
+    offset[j + 1] = offset[j] + (po.end - po.begin);
+  }
+  std::vector<std::array<double, 3>> points(offset.back());
+  const double* intr = values.data() + kIntrinsicOffset;
+  const double* he = values.data() + kHandEyeOffset;
+  const double* pl = values.data() + kPlateOffset;
+  const SensorTrig<double> trig = SensorTrigOf(intr);
+  ParallelFor(chosen.size(), threads, [&](size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j) {
+      const ProfileObservation& po = obs.profiles[chosen[j]];
+      const Rigid3<double> plate_from_sensor = PlateFromSensor(he, pl, po.base_from_flange);
+      std::array<double, 3>* out = points.data() + offset[j];
+      for (uint32_t i = po.begin; i < po.end; ++i, ++out) {
+        double p[3];
+        SensorPointOf(obs.sensor_xz, intr, trig, obs.A(i), obs.v[i], p);
+        Apply(plate_from_sensor, p, out->data());
+      }
+    }
+  });
+  result.points = points.size();
+  const int m = std::max(0, options.max_shift);
+  const int side = 2 * m + 1;
+  const double cap2 = options.cap_mm * options.cap_mm;
+  std::vector<double> score(static_cast<size_t>(side * side), 0.0);
+  ParallelFor(score.size(), threads, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      const double dx = (static_cast<int>(c) % side - m) * plate.pitch;
+      const double dy = (static_cast<int>(c) / side - m) * plate.pitch;
+      double s = 0.0;
+      for (const std::array<double, 3>& p : points) {
+        const double x = p[0] - dx, y = p[1] - dy;  // the point in the shifted plate's frame
+        if (!plate.Contains(x, y)) {
+          s += cap2;
+          continue;
+        }
+        const double e = ExactPlateHeight(plate, x, y) - p[2];
+        s += std::min(e * e, cap2);
+      }
+      score[c] = s / (cap2 * static_cast<double>(points.size()));
+    }
+  });
+  const size_t here = static_cast<size_t>(m * side + m);
+  result.score_current = score[here];
+  size_t best = here;
+  for (size_t c = 0; c < score.size(); ++c) {
+    if (score[c] < score[best]) best = c;
+  }
+  if (score[here] - score[best] < options.min_gain) best = here;  // a tie keeps the place
+  result.score_best = score[best];
+  result.shift_x = static_cast<int>(best) % side - m;
+  result.shift_y = static_cast<int>(best) / side - m;
+  for (size_t c = 0; c < score.size(); ++c) {
+    if (c != best && score[c] - score[best] < options.min_gain) result.ambiguous = true;
+  }
+  return result;
+}
+
+ParamVector ShiftPlateByPitches(const ParamVector& values, const PlateGeometry& plate, int i,
+                                int j) {
+  ParamVector out = values;
+  const Rigid3<double> base_from_plate = RigidFromPose(values.data() + kPlateOffset);
+  const double d[3] = {i * plate.pitch, j * plate.pitch, 0.0};
+  for (int r = 0; r < 3; ++r) {
+    out[kPlateOffset + r] += base_from_plate.R[3 * r] * d[0] + base_from_plate.R[3 * r + 1] * d[1];
+  }
+  return out;
+}
+
+}  // namespace lpcal

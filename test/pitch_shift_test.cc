@@ -1,0 +1,117 @@
+// The plate's whole-pitch shifts (solver/pitch_shift.h): the shift itself by hand, the search
+// on simulated scans, and a calibration started three pitches over.
+#include "solver/pitch_shift.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "model/simulator.h"
+#include "solver/calibrate.h"
+#include "solver/observations.h"
+#include "test/small_simulation.h"
+
+namespace lpcal {
+namespace {
+
+// base_from_plate turned 90 deg about Z (RZ_BR = 90): X_R points along Y_B and Y_R along
+// -X_B, so (i, j) pitches move the plate's origin by 25 (i Y_B - j X_B) mm; nothing else moves.
+TEST(PitchShiftTest, ShiftMovesTheOriginAlongThePlateAxes) {
+  ParamVector v = PaperTruth();
+  v[kXBR] = 10.0;
+  v[kYBR] = 20.0;
+  v[kZBR] = -30.0;
+  v[kRXBR] = 0.0;
+  v[kRYBR] = 0.0;
+  v[kRZBR] = 90.0;
+  const PlateGeometry plate;  // pitch 25 mm
+  const ParamVector s = ShiftPlateByPitches(v, plate, 1, 2);
+  EXPECT_NEAR(s[kXBR], 10.0 - 50.0, 1e-12);  // cos/sin of 90 deg: rounding only
+  EXPECT_NEAR(s[kYBR], 20.0 + 25.0, 1e-12);
+  EXPECT_NEAR(s[kZBR], -30.0, 1e-12);
+  for (int i = 0; i < kNumParams; ++i) {
+    if (i < kXBR || i > kZBR) EXPECT_EQ(s[i], v[i]) << ParamName(i);
+  }
+}
+
+TEST(PitchShiftTest, AppliesOnlyWithThePlateTranslationFree) {
+  CalibrationOptions o;
+  EXPECT_TRUE(PitchShiftApplies(o.optimize));
+  o.optimize[kZBR] = false;
+  EXPECT_FALSE(PitchShiftApplies(o.optimize));
+}
+
+struct Sim {
+  SimulationOutput out;
+  Observations obs;
+};
+const Sim& DetectionOnly() {
+  static const Sim* sim = [] {
+    SimulationOptions so = SmallSimulation("detection-only", 16);
+    so.seed = 5;
+    auto* s = new Sim{Simulate(so), {}};
+    s->obs = BuildObservations(s->out.scans, ClipOptions(), ReductionOptions());
+    return s;
+  }();
+  return *sim;
+}
+
+// At the truth the detection noise (0.1 px) leaves almost every point within the 1 mm cap, and
+// every scan crosses the central grooves (the scans sweep over x = 0, the line crosses
+// y = 0), so a whole pitch either way moves a large share of the points beyond the cap.
+// Measured: 0.0025 in place (points at the groove walls), 0.21 one pitch over along X_R,
+// 0.27 three over along Y_R: the 1 % margin is 20x below the smallest step and 4x above the
+// in-place share.
+TEST(PitchShiftTest, TheTruthStaysAndAShiftedPlateIsFoundBack) {
+  const Sim& sim = DetectionOnly();
+  const PlateGeometry plate;
+  const PitchShiftOptions po;
+  const PitchShiftResult here = SearchPitchShifts(sim.obs, PaperTruth(), plate, po, 2);
+  ASSERT_TRUE(here.searched);
+  EXPECT_FALSE(here.Moves()) << here.Describe();
+  EXPECT_FALSE(here.ambiguous) << here.Describe();
+  EXPECT_LT(here.score_current, 0.5 * po.min_gain) << here.Describe();
+  std::printf("in place: %s\n", here.Describe().c_str());
+  for (const auto& [i, j] : {std::pair{0, 3}, std::pair{-2, 1}, std::pair{1, 0}}) {
+    const ParamVector off = ShiftPlateByPitches(PaperTruth(), plate, i, j);
+    const PitchShiftResult r = SearchPitchShifts(sim.obs, off, plate, po, 2);
+    EXPECT_EQ(r.shift_x, -i) << r.Describe();
+    EXPECT_EQ(r.shift_y, -j) << r.Describe();
+    // The way back gives the truth's own score: the same points against the same plate.
+    EXPECT_NEAR(r.score_best, here.score_current, 1e-12) << r.Describe();
+    EXPECT_GT(r.score_current - r.score_best, 10.0 * po.min_gain) << r.Describe();  // 0.21+
+    std::printf("(%d, %d) over: %s\n", i, j, r.Describe().c_str());
+  }
+}
+
+// Issue 13: a start three pitches over ends at the truth (or exits 1 with the reason), never
+// converged at the wrong place. Table A1 intrinsics and hand-eye, the plate 75 mm over along
+// Y_R: the search after the first blend stage moves it back and the fit converges within the
+// bounds of calibrate_test's DetectionOnlyRecoversTruth (at 16 instead of 40 profiles: 2x).
+TEST(PitchShiftTest, ACalibrationStartedThreePitchesOverEndsAtTheTruth) {
+  const Sim& sim = DetectionOnly();
+  CalibrationOptions o;
+  HoldFixedAtTruth(PaperTruth(), &o);
+  o.lm.dev_every_iteration = false;
+  o.uncertainty.enabled = false;
+  const ParamVector start = ShiftPlateByPitches(PaperTruth(), o.plate, 0, 3);
+  for (int i = kXBR; i < kNumParams; ++i) o.values[i] = start[i];
+  const CalibrationResult r = Calibrate(sim.out.scans, o);
+  ASSERT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+  bool moved_back = false;
+  for (const ShiftSearchRecord& s : r.shift_searches) {
+    moved_back |= s.applied && s.shift_x == 0 && s.shift_y == -3;
+  }
+  EXPECT_TRUE(moved_back);
+  const ParamVector& t = PaperTruth();
+  for (int i : {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}) {
+    EXPECT_LT(std::abs(r.values[i] - t[i]), 0.06) << ParamName(i);  // mm
+  }
+  for (int i : {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}) {
+    EXPECT_LT(std::abs(r.values[i] - t[i]), 0.03) << ParamName(i);  // deg
+  }
+}
+
+}  // namespace
+}  // namespace lpcal
