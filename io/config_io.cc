@@ -169,6 +169,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadEnum("method", &o->method);
     s.ReadList("blur_schedule_mm", &lm.blur_schedule_mm);
     s.ReadInteger("blur_profile_stride", &lm.blur_profile_stride);
+    s.ReadBool("retry_with_hand_eye_rotation_held", &lm.retry_with_hand_eye_rotation_held);
     s.ReadList("blend_schedule_mm", &lm.blend_schedule_mm);
     s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
     s.ReadInteger("min_stage_points", &lm.min_stage_points);
@@ -358,6 +359,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"min_stage_points", o.lm.min_stage_points},
                  {"blur_schedule_mm", o.lm.blur_schedule_mm},
                  {"blur_profile_stride", o.lm.blur_profile_stride},
+                 {"retry_with_hand_eye_rotation_held", o.lm.retry_with_hand_eye_rotation_held},
                  {"loss", ToString(o.lm.loss)},
                  {"final_stage_gated", o.lm.final_stage_gated},
                  {"final_stage_residual", ToString(o.lm.final_stage_residual)},

@@ -222,12 +222,25 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                               {"applied", s.applied},
                               {"ambiguous", s.ambiguous}});
   }
+  ojson attempts = ojson::array();  // solver/lm_calibration.h: a failed fit retried
+  for (const AttemptRecord& a : r.attempts) {
+    attempts.push_back({{"plan", a.plan},
+                        {"converged", a.converged},
+                        {"dev_mm", NumberOrNull(a.dev_mm)},
+                        {"score", a.score},
+                        {"kept", a.kept}});
+  }
   j["solver"] = {{"method", ToString(r.method)},
                  {"iterations", r.iterations},
                  {"evaluations", r.evaluations},
                  {"jacobian_evaluations", r.jacobian_evaluations},
                  {"stages", stages},
-                 {"shift_searches", shift_searches}};
+                 {"shift_searches", shift_searches},
+                 {"attempts", attempts},
+                 {"plate_twin",
+                  {{"turned_deg", 90 * r.plate_quarter_turns},
+                   {"exact_twins", r.plate_exact_twins},
+                   {"from_start_deg", r.plate_twin_distance_deg}}}};
   ojson history = ojson::array();
   for (const IterationRecord& h : r.history) {
     history.push_back({{"method", ToString(h.method)},

@@ -189,6 +189,10 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   result.cancelled = outcome.cancelled;
   result.stages = std::move(outcome.stages);
   result.shift_searches = std::move(outcome.shift_searches);
+  result.attempts = std::move(outcome.attempts);
+  result.plate_quarter_turns = outcome.plate_quarter_turns;
+  result.plate_exact_twins = outcome.plate_exact_twins;
+  result.plate_twin_distance_deg = outcome.plate_twin_distance_deg;
   result.history = std::move(outcome.history);
   for (std::string& w : outcome.warnings) result.warnings.push_back(std::move(w));
   result.iterations = outcome.iterations;

@@ -65,6 +65,18 @@ struct LmOptions {
   // pulled corner starts into a 24 deg-off minimum.) Empty: none.
   std::vector<double> blur_schedule_mm = {12.5};
   int blur_profile_stride = 16;
+  // When the fit from the start fails (not converged, DEV above dev_max_mm or more than 5 %
+  // gated out), it is run once more from the same start with the first coarse stage done
+  // twice, first with the hand-eye rotation held (when it and the plate are free): the plate
+  // and the hand-eye translation take up the plane before the rotation may move. The better
+  // of the two (the truncated score of solver/pitch_shift.h) is the result; both are recorded
+  // (solver.attempts). Measured on the paper simulation at 53 profiles, hand-eye and plate
+  // starts +-30 deg / +-50 mm off: without the held stage the coarse fit of 3 of 6 starts
+  // turned RZ_SZ 90 deg and the plate 80-90 deg (the line along the scan motion, every scan's
+  // points on one line, which any plane holds) and ended there; with it 2 of the 3 reached
+  // the truth. Not the first try: from Table A1 at 8 profiles per scan the held stage sent the
+  // KUKA simulation of test/cli_test.sh to a wrong minimum that the plain plan avoids.
+  bool retry_with_hand_eye_rotation_held = true;
   // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
   // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at
   // least huber_min_scale_mm. With Gaussian detection noise 3 sigma leaves >99 % of points in

@@ -65,6 +65,15 @@ struct ShiftSearchRecord {
   bool ambiguous = false;
 };
 
+// One run of the staged LM from the start, when a failed fit was retried (lm_calibration.h).
+struct AttemptRecord {
+  std::string plan;  // "plan" (the configured stages) or "hand-eye rotation held first"
+  bool converged = false;
+  double dev_mm = 0.0;
+  double score = 0.0;  // the truncated score on the exact plate (solver/pitch_shift.h)
+  bool kept = false;
+};
+
 struct CalibrationResult {
   bool converged = false;
   bool cancelled = false;  // stopped on request (Ctrl-C) before the end
@@ -91,6 +100,12 @@ struct CalibrationResult {
   long jacobian_evaluations = 0;
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;  // LM: every pitch-shift search, in order
+  std::vector<AttemptRecord> attempts;            // LM: both runs when a failed fit was retried
+  // LM: the plate's twin kept (solver/pitch_shift.h): quarter turns about Z_R from the fit's
+  // own, how many of the four fit exactly as well, the angle from the start's plate rotation.
+  int plate_quarter_turns = 0;
+  int plate_exact_twins = 1;
+  double plate_twin_distance_deg = 0.0;
   std::vector<IterationRecord> history;
   // At the solution (options.uncertainty): the parameters' covariance and what the data
   // cannot tell apart. Not computed when the fit was refused or interrupted.

@@ -88,7 +88,8 @@ CalibrationProblem::CalibrationProblem(const Observations& obs, const Calibratio
 
 std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
                                                           const PointLoss& loss, int profile_stride,
-                                                          bool extrinsics_only, ResidualForm form) {
+                                                          bool extrinsics_only, ResidualForm form,
+                                                          bool hold_hand_eye_rotation) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
@@ -123,7 +124,8 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
         Block{hand_eye(), kHandEyeOffset, kPoseSize}, Block{plate(), kPlateOffset, kPoseSize}}) {
     std::vector<int> fixed;
     for (int i = 0; i < b.size; ++i) {
-      const bool hold = extrinsics_only && b.offset == kIntrinsicOffset;
+      const bool hold = (extrinsics_only && b.offset == kIntrinsicOffset) ||
+                        (hold_hand_eye_rotation && b.offset == kHandEyeOffset && i >= 3);
       if (hold || !options_.optimize[b.offset + i]) fixed.push_back(i);
     }
     if (static_cast<int>(fixed.size()) == b.size) {
@@ -135,12 +137,27 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
   return problem;
 }
 
-std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOptions& options) {
+std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOptions& options,
+                                  bool hold_hand_eye_rotation_first) {
   const LmOptions& lm = options.lm;
   std::vector<LmStage> plan;
   bool any_pose_free = false;
   for (int i = kHandEyeOffset; i < kNumParams; ++i) any_pose_free |= options.optimize[i];
+  bool hand_eye_rotation_free = false;
+  for (int i = kRXSZ; i <= kRZSZ; ++i) hand_eye_rotation_free |= options.optimize[i];
+  bool plate_free = false;
+  for (int i = kPlateOffset; i < kNumParams; ++i) plate_free |= options.optimize[i];
   if (any_pose_free) {  // the coarse stages move only the poses
+    if (hold_hand_eye_rotation_first && hand_eye_rotation_free && plate_free &&
+        !lm.blur_schedule_mm.empty()) {
+      LmStage s;
+      s.surface = PlateSurface::Blurred(lm.blur_schedule_mm.front());
+      s.profile_stride = lm.blur_profile_stride;
+      s.extrinsics_only = true;
+      s.hold_hand_eye_rotation = true;
+      s.function_tolerance = lm.coarse_stage_function_tolerance;
+      plan.push_back(s);
+    }
     for (double blur : lm.blur_schedule_mm) {
       LmStage s;
       s.surface = PlateSurface::Blurred(blur);
@@ -175,137 +192,218 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
   return plan;
 }
 
-MethodOutcome RunLm(const Observations& obs, const CalibrationOptions& options,
-                    const MethodContext& context) {
-  const int threads = options.lm.threads > 0
-                          ? options.lm.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::vector<LmStage> plan = PlanLmStages(obs, options);
+namespace {
+
+// One stage of the plan from cp's values: the loss (the gate after `dev_before` for the final
+// stage, else Huber at the stage's start), Ceres' LM, and the stage's record. Iterations go to
+// `outcome` (history, counters, warnings); `usable`/`cancelled` are set there.
+StageRecord SolveStage(const Observations& obs, const CalibrationOptions& options,
+                       const MethodContext& context, int threads, const LmStage& ls, int index,
+                       int stages, const DevSummary& dev_before, CalibrationProblem* cp,
+                       MethodOutcome* outcome) {
+  const double t_stage = context.Seconds();
+  StageRecord stage;
+  stage.blend_mm = ls.surface.blend_mm;
+  stage.blur_mm = ls.surface.blur_mm;
+  stage.extrinsics_only = ls.extrinsics_only;
+  stage.profile_stride = ls.profile_stride;
+  stage.residual = ls.form;
+  PointLoss loss = PointLoss::Squared();
+  if (ls.is_final && options.lm.final_stage_gated) {
+    stage.gate_mm = dev_before.gate_mm;
+    loss = PointLoss::Gated(dev_before.gate_mm);
+  } else if (options.lm.loss == LossType::kHuber) {
+    double scale = options.lm.huber_scale_mm;
+    if (scale <= 0.0) {
+      const double sigma =
+          RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads));
+      scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
+    }
+    stage.huber_scale_mm = scale;
+    loss = PointLoss::Huber(scale);
+  }
+  std::unique_ptr<ceres::Problem> problem = cp->Build(
+      ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form, ls.hold_hand_eye_rotation);
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ToCeres(options.lm.linear_solver);
+  so.num_threads = threads;
+  so.max_num_iterations = options.lm.max_iterations_per_stage;
+  so.function_tolerance = ls.function_tolerance;
+  so.parameter_tolerance = options.lm.parameter_tolerance;
+  so.gradient_tolerance = options.lm.gradient_tolerance;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.update_state_every_iteration = true;
+  ProgressCallback callback(cp, options, index, stages, ls, context, outcome);
+  so.callbacks.push_back(&callback);
+
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem.get(), &summary);
+  stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  stage.termination = ceres::TerminationTypeToString(summary.termination_type);
+  stage.message = summary.message;
+  outcome->iterations += stage.iterations;
+  stage.evaluations = summary.num_residual_evaluations;
+  outcome->evaluations += std::max(0, summary.num_residual_evaluations);
+  outcome->jacobian_evaluations += std::max(0, summary.num_jacobian_evaluations);
+  if (outcome->cancelled) {
+    outcome->warnings.push_back("interrupted during stage " + std::to_string(index) +
+                                ": the result is incomplete");
+  } else if (!summary.IsSolutionUsable()) {
+    outcome->usable = false;
+    outcome->warnings.push_back("stage " + std::to_string(index) + " failed: " + summary.message);
+  }
+  if (ls.is_final) {
+    outcome->converged = summary.termination_type == ceres::CONVERGENCE;
+    if (summary.termination_type == ceres::NO_CONVERGENCE) {
+      outcome->warnings.push_back(
+          "Levenberg-Marquardt did not converge within " +
+          std::to_string(options.lm.max_iterations_per_stage) +
+          " iterations of the final stage; a parameter may be unobservable with this data "
+          "(fix it in the configuration) or the initial values are too far off");
+    }
+  }
+  stage.seconds = context.Seconds() - t_stage;
+  stage.seconds_residuals = summary.residual_evaluation_time_in_seconds;
+  stage.seconds_jacobians = summary.jacobian_evaluation_time_in_seconds;
+  stage.seconds_linear_solver = summary.linear_solver_time_in_seconds;
+  stage.seconds_minimizer = summary.minimizer_time_in_seconds;
+  return stage;
+}
+
+ShiftSearchRecord RecordOf(const PitchShiftResult& shift, int stage) {
+  ShiftSearchRecord record;
+  record.stage = stage;
+  record.shift_x = shift.shift_x;
+  record.shift_y = shift.shift_y;
+  record.score_current = shift.score_current;
+  record.score_best = shift.score_best;
+  record.points = shift.points;
+  record.ambiguous = shift.ambiguous;
+  return record;
+}
+
+// The staged solve along one plan from options.values.
+MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options,
+                      const MethodContext& context, const std::vector<LmStage>& plan, int threads) {
+  const int stages = static_cast<int>(plan.size());
   MethodOutcome outcome;
   CalibrationProblem cp(obs, options);
   // The final stage's gate comes from the DEV after the stage before it (or at the start).
   DevSummary dev = context.initial_dev;
   const bool shift_search = options.lm.pitch_shift_search && PitchShiftApplies(options.optimize);
+  PitchShiftOptions po;
+  po.cap_mm = options.gate.max_dz_mm;
   int reruns = 0;
   for (size_t s = 0, next = 1; s < plan.size() && outcome.usable && !outcome.cancelled;
        s = next++) {
-    const double t_stage = context.Seconds();
     const LmStage& ls = plan[s];
-    StageRecord stage;
-    stage.blend_mm = ls.surface.blend_mm;
-    stage.blur_mm = ls.surface.blur_mm;
-    stage.extrinsics_only = ls.extrinsics_only;
-    stage.profile_stride = ls.profile_stride;
-    stage.residual = ls.form;
-    PointLoss loss = PointLoss::Squared();
-    if (ls.is_final && options.lm.final_stage_gated) {
-      stage.gate_mm = dev.gate_mm;
-      loss = PointLoss::Gated(dev.gate_mm);
-    } else if (options.lm.loss == LossType::kHuber) {
-      double scale = options.lm.huber_scale_mm;
-      if (scale <= 0.0) {
-        const double sigma =
-            RobustSigma(PlateResiduals(obs, cp.values(), options.plate, ls.surface, threads));
-        scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
-      }
-      stage.huber_scale_mm = scale;
-      loss = PointLoss::Huber(scale);
-    }
-    std::unique_ptr<ceres::Problem> problem =
-        cp.Build(ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form);
-
-    ceres::Solver::Options so;
-    so.minimizer_type = ceres::TRUST_REGION;
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ToCeres(options.lm.linear_solver);
-    so.num_threads = threads;
-    so.max_num_iterations = options.lm.max_iterations_per_stage;
-    so.function_tolerance = ls.function_tolerance;
-    so.parameter_tolerance = options.lm.parameter_tolerance;
-    so.gradient_tolerance = options.lm.gradient_tolerance;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    so.update_state_every_iteration = true;
-    ProgressCallback callback(&cp, options, static_cast<int>(s), static_cast<int>(plan.size()), ls,
-                              context, &outcome);
-    so.callbacks.push_back(&callback);
-
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, problem.get(), &summary);
-    stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-    stage.termination = ceres::TerminationTypeToString(summary.termination_type);
-    stage.message = summary.message;
-    outcome.iterations += stage.iterations;
-    stage.evaluations = summary.num_residual_evaluations;
-    outcome.evaluations += std::max(0, summary.num_residual_evaluations);
-    outcome.jacobian_evaluations += std::max(0, summary.num_jacobian_evaluations);
-    if (outcome.cancelled) {
-      outcome.warnings.push_back("interrupted during stage " + std::to_string(s) +
-                                 ": the result is incomplete");
-    } else if (!summary.IsSolutionUsable()) {
-      outcome.usable = false;
-      outcome.warnings.push_back("stage " + std::to_string(s) + " failed: " + summary.message);
-    }
-    if (ls.is_final) {
-      outcome.converged = summary.termination_type == ceres::CONVERGENCE;
-      if (summary.termination_type == ceres::NO_CONVERGENCE) {
-        outcome.warnings.push_back(
-            "Levenberg-Marquardt did not converge within " +
-            std::to_string(options.lm.max_iterations_per_stage) +
-            " iterations of the final stage; a parameter may be unobservable with this data "
-            "(fix it in the configuration) or the initial values are too far off");
-      }
-    }
+    StageRecord stage = SolveStage(obs, options, context, threads, ls, static_cast<int>(s), stages,
+                                   dev, &cp, &outcome);
     dev = ExactDev(obs, cp.values(), options);
     stage.dev_mm = dev.dev_mm;
-    stage.seconds = context.Seconds() - t_stage;
-    stage.seconds_residuals = summary.residual_evaluation_time_in_seconds;
-    stage.seconds_jacobians = summary.jacobian_evaluation_time_in_seconds;
-    stage.seconds_linear_solver = summary.linear_solver_time_in_seconds;
-    stage.seconds_minimizer = summary.minimizer_time_in_seconds;
     outcome.stages.push_back(stage);
+    if (!shift_search || ls.extrinsics_only || !outcome.usable || outcome.cancelled) continue;
     // The plate a whole pitch (or more) over: move it and run the stage again.
-    if (shift_search && !ls.extrinsics_only && outcome.usable && !outcome.cancelled) {
-      PitchShiftOptions po;
-      po.cap_mm = options.gate.max_dz_mm;
-      const PitchShiftResult shift =
-          SearchPitchShifts(obs, cp.values(), options.plate, po, threads);
-      ShiftSearchRecord record;
-      record.stage = static_cast<int>(s);
-      record.shift_x = shift.shift_x;
-      record.shift_y = shift.shift_y;
-      record.score_current = shift.score_current;
-      record.score_best = shift.score_best;
-      record.points = shift.points;
-      record.ambiguous = shift.ambiguous;
-      record.applied = shift.Moves() && reruns < options.lm.max_pitch_shift_reruns;
-      outcome.shift_searches.push_back(record);
-      if (record.applied) {
-        ++reruns;
-        cp.set_values(
-            ShiftPlateByPitches(cp.values(), options.plate, shift.shift_x, shift.shift_y));
-        dev = ExactDev(obs, cp.values(), options);
-        next = s;  // the same stage again, from the moved plate
-      } else if (ls.is_final && shift.Moves()) {
-        outcome.converged = false;
-        outcome.warnings.push_back(
-            "not converged: the plate fits better " + std::to_string(shift.shift_x) + ", " +
-            std::to_string(shift.shift_y) + " pitches over (X_R, Y_R) after " +
-            std::to_string(reruns) + " moves already (" + shift.Describe() +
-            "): check the initial plate and hand-eye poses");
-      } else if (ls.is_final && shift.ambiguous) {
-        outcome.warnings.push_back(
-            "the plate's place along its groove period is ambiguous: no scan sees a central "
-            "groove or an edge well enough to tell whole-pitch shifts apart (" +
-            shift.Describe() +
-            "); X_BR, Y_BR may be whole pitches off, the intrinsics and the hand-eye are not "
-            "affected; scan across the central grooves");
-      }
+    PitchShiftResult shift = SearchPitchShifts(obs, cp.values(), options.plate, po, threads);
+    ShiftSearchRecord record = RecordOf(shift, static_cast<int>(s));
+    record.applied = shift.Moves() && reruns < options.lm.max_pitch_shift_reruns;
+    outcome.shift_searches.push_back(record);
+    if (record.applied) {
+      ++reruns;
+      cp.set_values(ShiftPlateByPitches(cp.values(), options.plate, shift.shift_x, shift.shift_y));
+      dev = ExactDev(obs, cp.values(), options);
+      next = s;  // the same stage again, from the moved plate
+      continue;
+    }
+    if (ls.is_final && shift.Moves()) {
+      outcome.converged = false;
+      outcome.warnings.push_back("not converged: the plate fits better " +
+                                 std::to_string(shift.shift_x) + ", " +
+                                 std::to_string(shift.shift_y) + " pitches over (X_R, Y_R) after " +
+                                 std::to_string(reruns) + " moves already (" + shift.Describe() +
+                                 "): check the initial plate and hand-eye poses");
+    } else if (ls.is_final && shift.ambiguous) {
+      outcome.warnings.push_back(
+          "the plate's place along its groove period is ambiguous: no scan sees a central "
+          "groove or an edge well enough to tell whole-pitch shifts apart (" +
+          shift.Describe() +
+          "); X_BR, Y_BR may be whole pitches off, the intrinsics and the hand-eye are not "
+          "affected; scan across the central grooves");
     }
   }
   outcome.values = cp.values();
   if (!outcome.stages.empty()) outcome.dev = dev;  // at the values after the last stage run
   return outcome;
+}
+
+// A fit to try again: usable and not interrupted, but not converged, DEV above dev_max, or
+// more than 5 % of the points gated out (the warning's threshold, calibrate.cc).
+bool Failed(const MethodOutcome& o, const CalibrationOptions& options) {
+  if (!o.usable || o.cancelled) return false;
+  if (!o.converged || !o.dev) return true;
+  const size_t n = o.dev->accepted + o.dev->rejected;
+  return !(o.dev->dev_mm <= options.dev_max_mm) ||
+         (n > 0 && static_cast<double>(o.dev->rejected) > 0.05 * static_cast<double>(n));
+}
+
+}  // namespace
+
+MethodOutcome RunLm(const Observations& obs, const CalibrationOptions& options,
+                    const MethodContext& context) {
+  const int threads = options.lm.threads > 0
+                          ? options.lm.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  PitchShiftOptions po;
+  po.cap_mm = options.gate.max_dz_mm;
+  auto attempt_of = [&](const MethodOutcome& o, const char* plan) {
+    AttemptRecord a;
+    a.plan = plan;
+    a.converged = o.converged;
+    a.dev_mm = o.dev ? o.dev->dev_mm : std::nan("");
+    a.score = SearchPitchShifts(obs, o.values, options.plate, po, threads).score_current;
+    return a;
+  };
+  // The plate's twin nearest the start (only the plate moves; its score is the fit's own).
+  auto nearest_twin = [&](MethodOutcome* o) {
+    const bool rotation_free =
+        options.optimize[kRXBR] && options.optimize[kRYBR] && options.optimize[kRZBR];
+    if (!rotation_free || !o->usable || o->cancelled) return;
+    const PlateTwin twin =
+        NearestPlateTwin(obs, o->values, options.values, options.plate, po, threads);
+    o->plate_quarter_turns = twin.quarter_turns;
+    o->plate_exact_twins = twin.exact_twins;
+    o->plate_twin_distance_deg = twin.distance_deg;
+    if (twin.quarter_turns != 0) o->values = TurnPlateQuarters(o->values, twin.quarter_turns);
+  };
+  MethodOutcome first = RunPlan(obs, options, context, PlanLmStages(obs, options), threads);
+  const std::vector<LmStage> held = PlanLmStages(obs, options, true);
+  const bool retry = options.lm.retry_with_hand_eye_rotation_held && Failed(first, options) &&
+                     !held.empty() && held.front().hold_hand_eye_rotation;
+  if (!retry) {
+    nearest_twin(&first);
+    return first;
+  }
+  std::vector<AttemptRecord> attempts = {attempt_of(first, "plan")};
+  MethodOutcome second = RunPlan(obs, options, context, held, threads);
+  attempts.push_back(attempt_of(second, "hand-eye rotation held first"));
+  // The better fit by the truncated score (robust to outliers, counts points off the plate);
+  // a tie keeps the first.
+  const bool take_second =
+      second.usable && !second.cancelled && attempts[1].score < attempts[0].score - po.min_gain;
+  MethodOutcome& kept = take_second ? second : first;
+  MethodOutcome& other = take_second ? first : second;
+  attempts[take_second ? 1 : 0].kept = true;
+  kept.attempts = std::move(attempts);
+  kept.iterations += other.iterations;
+  kept.evaluations += other.evaluations;
+  kept.jacobian_evaluations += other.jacobian_evaluations;
+  if (other.cancelled) kept.cancelled = true;
+  nearest_twin(&kept);
+  return std::move(kept);
 }
 
 }  // namespace lpcal

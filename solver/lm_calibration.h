@@ -3,15 +3,23 @@
 // by Ceres' Levenberg-Marquardt with dense normal Cholesky, in stages (the plan below, from
 // calibration_options.h's LmOptions):
 //   coarse   the box-blurred plate of each blur_schedule_mm half-width, the poses only
-//            (intrinsics held), every blur_profile_stride-th profile, Huber loss;
+//            (intrinsics held), every blur_profile_stride-th profile, Huber loss; in the
+//            retry (below) the first blur once more before, the hand-eye rotation held too
+//            (the plate and the hand-eye translation find the plane first; a hand-eye start
+//            tens of degrees off otherwise lets the coarse fit turn the laser line along the
+//            scan motion, where every scan's points collapse onto one line that any plane
+//            holds: solver/calibration_options.h);
 //   blend    the smooth plate (model/plate.h) of each blend_schedule_mm width, wide to fine,
 //            every stage_profile_stride[k]-th profile, Huber loss (or none);
 //   final    the last blend stage: every profile, the configured residual form
 //            (final_stage_residual) and, with final_stage_gated, the squares that the
 //            paper's gate (eq. 17) accepts at its start.
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
-// or fewer than min_stage_points points. Fixed parameters are held by ceres::SubsetManifold
-// (a whole block: constant). The Huber scale is set at each stage's start (calibration_options.h).
+// or fewer than min_stage_points points. After every blend stage the plate's whole-pitch
+// shifts are searched (solver/pitch_shift.h). A failed fit is retried once from the same start
+// with the rotation held first (lm.retry_with_hand_eye_rotation_held); the better is kept. Fixed
+// parameters are held by ceres::SubsetManifold (a whole block: constant). The Huber scale is set at
+// each stage's start (calibration_options.h).
 #ifndef LPCAL_SOLVER_LM_CALIBRATION_H_
 #define LPCAL_SOLVER_LM_CALIBRATION_H_
 
@@ -37,12 +45,14 @@ class CalibrationProblem {
   CalibrationProblem(const Observations& obs, const CalibrationOptions& options);
 
   // A problem on the plate `surface` with `loss` on every point,
-  // over every `profile_stride`-th profile; with `extrinsics_only` the intrinsics are held.
+  // over every `profile_stride`-th profile; with `extrinsics_only` the intrinsics are held,
+  // with `hold_hand_eye_rotation` also RX_SZ, RY_SZ, RZ_SZ.
   // The detection form's scales (solver/profile_cost.h) are taken at the current values and
   // kept here: the problem must not outlive this object or the next Build().
   std::unique_ptr<ceres::Problem> Build(const PlateSurface& surface, const PointLoss& loss,
                                         int profile_stride = 1, bool extrinsics_only = false,
-                                        ResidualForm form = ResidualForm::kHeight);
+                                        ResidualForm form = ResidualForm::kHeight,
+                                        bool hold_hand_eye_rotation = false);
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }
@@ -63,12 +73,14 @@ struct LmStage {
   PlateSurface surface;
   int profile_stride = 1;  // after the lowering rule
   bool extrinsics_only = false;
+  bool hold_hand_eye_rotation = false;  // the first coarse stage (the header's list)
   bool is_final = false;
   ResidualForm form = ResidualForm::kHeight;
   double function_tolerance = 0.0;
 };
 
-std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOptions& options);
+std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOptions& options,
+                                  bool hold_hand_eye_rotation_first = false);
 
 // The staged solve (solver/method.h). converged: the final stage's Ceres termination is
 // CONVERGENCE.

@@ -36,6 +36,10 @@ struct MethodOutcome {
   bool cancelled = false;  // stopped through MethodContext::cancel
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;
+  std::vector<AttemptRecord> attempts;
+  int plate_quarter_turns = 0;  // solver/pitch_shift.h, NearestPlateTwin
+  int plate_exact_twins = 1;
+  double plate_twin_distance_deg = 0.0;
   std::vector<IterationRecord> history;
   std::vector<std::string> warnings;
   // The reported DEV (exact plate, the configuration's gate) at `values`, when the method

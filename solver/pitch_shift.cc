@@ -104,4 +104,50 @@ ParamVector ShiftPlateByPitches(const ParamVector& values, const PlateGeometry& 
   return out;
 }
 
+ParamVector TurnPlateQuarters(const ParamVector& values, int k) {
+  ParamVector out = values;
+  Rigid3<double> base_from_plate = RigidFromPose(values.data() + kPlateOffset);
+  const int q = ((k % 4) + 4) % 4;
+  const double c[4] = {1.0, 0.0, -1.0, 0.0}, s[4] = {0.0, 1.0, 0.0, -1.0};  // exact
+  Rigid3<double> turn{};
+  turn.R[0] = c[q];
+  turn.R[1] = -s[q];
+  turn.R[3] = s[q];
+  turn.R[4] = c[q];
+  turn.R[8] = 1.0;
+  PoseFromRigid(Compose(base_from_plate, turn), out.data() + kPlateOffset);
+  return out;
+}
+
+PlateTwin NearestPlateTwin(const Observations& obs, const ParamVector& values,
+                           const ParamVector& start, const PlateGeometry& plate,
+                           const PitchShiftOptions& options, int threads) {
+  PitchShiftOptions in_place = options;
+  in_place.max_shift = 0;
+  const double s0 = SearchPitchShifts(obs, values, plate, in_place, threads).score_current;
+  const Rigid3<double> start_rotation = RigidFromPose(start.data() + kPlateOffset);
+  auto angle_from_start = [&](const ParamVector& v) {
+    const Rigid3<double> r = RigidFromPose(v.data() + kPlateOffset);
+    double trace = 0.0;  // trace(R_start^T R)
+    for (int i = 0; i < 9; ++i) trace += start_rotation.R[i] * r.R[i];
+    return std::acos(std::clamp(0.5 * (trace - 1.0), -1.0, 1.0)) / kDegToRad;
+  };
+  PlateTwin twin;
+  twin.distance_deg = angle_from_start(values);
+  twin.exact_twins = 1;
+  for (int k = 1; k < 4; ++k) {
+    const ParamVector turned = TurnPlateQuarters(values, k);
+    const double sk = SearchPitchShifts(obs, turned, plate, in_place, threads).score_current;
+    if (!(std::abs(sk - s0) <= 1e-9)) continue;
+    ++twin.exact_twins;
+    const double d = angle_from_start(turned);
+    if (d < twin.distance_deg - 1.0) {  // nearer by 1 deg at least: a near tie keeps the fit
+      twin.distance_deg = d;
+      twin.quarter_turns = k;
+    }
+  }
+  twin.turned_deg = 90.0 * twin.quarter_turns;
+  return twin;
+}
+
 }  // namespace lpcal

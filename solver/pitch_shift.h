@@ -58,6 +58,25 @@ PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& v
 ParamVector ShiftPlateByPitches(const ParamVector& values, const PlateGeometry& plate, int i,
                                 int j);
 
+// The plate's twins. The plate is symmetric under a half turn about Z_R, and under a quarter
+// turn too where no point lies near an edge (the groove pattern is the same along X_R and
+// Y_R, the central grooves alike): base_from_plate * Rz(k 90 deg) fits such data exactly as
+// well, with every other parameter the same. Of the turns k = 0..3 whose score S equals the
+// fit's (|S_k - S_0| <= 1e-9: a point inside both footprints gives the same residual to
+// rounding, 1e-15, a point that changes counts at least 1/N ~ 2e-5 at 60,000 points), the one
+// whose rotation is nearest the start's plate rotation is kept (k = 0 on ties).
+struct PlateTwin {
+  int quarter_turns = 0;      // k of the twin kept
+  double turned_deg = 0.0;    // k * 90
+  int exact_twins = 1;        // how many of the four turns fit exactly as well (k = 0 counts)
+  double distance_deg = 0.0;  // the kept twin's rotation angle from the start's plate rotation
+};
+PlateTwin NearestPlateTwin(const Observations& obs, const ParamVector& values,
+                           const ParamVector& start, const PlateGeometry& plate,
+                           const PitchShiftOptions& options, int threads);
+// values with base_from_plate turned k quarter turns about Z_R (its translation kept).
+ParamVector TurnPlateQuarters(const ParamVector& values, int k);
+
 }  // namespace lpcal
 
 #endif  // LPCAL_SOLVER_PITCH_SHIFT_H_

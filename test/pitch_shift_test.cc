@@ -85,6 +85,45 @@ TEST(PitchShiftTest, TheTruthStaysAndAShiftedPlateIsFoundBack) {
   }
 }
 
+// A quarter turn about Z_R by hand: RZ_BR 30 -> 120, 210 (= -150), 300 (= -60) deg with a level
+// plate; the translation stays.
+TEST(PitchShiftTest, QuarterTurnsAboutThePlateNormal) {
+  ParamVector v = PaperTruth();
+  v[kXBR] = 10.0;
+  v[kYBR] = 20.0;
+  v[kZBR] = -30.0;
+  v[kRXBR] = 0.0;
+  v[kRYBR] = 0.0;
+  v[kRZBR] = 30.0;
+  const double expected[4] = {30.0, 120.0, -150.0, -60.0};
+  for (int k = 0; k < 4; ++k) {
+    const ParamVector t = TurnPlateQuarters(v, k);
+    EXPECT_NEAR(t[kRZBR], expected[k], 1e-12) << k;
+    EXPECT_NEAR(t[kRXBR], 0.0, 1e-12) << k;
+    EXPECT_NEAR(t[kRYBR], 0.0, 1e-12) << k;
+    EXPECT_EQ(t[kXBR], 10.0);
+    EXPECT_EQ(t[kZBR], -30.0);
+  }
+}
+
+// The half-turned plate fits exactly as well (the plate is symmetric), so a fit that ended
+// there is turned back to the twin nearest the start; at the truth nothing turns. These scans
+// never come near an edge, so the quarter turns tie too (measured: 4 exact twins).
+TEST(PitchShiftTest, TheTwinNearestTheStartIsKept) {
+  const Sim& sim = DetectionOnly();
+  const PlateGeometry plate;
+  const PitchShiftOptions po;
+  const PlateTwin here = NearestPlateTwin(sim.obs, PaperTruth(), PaperTruth(), plate, po, 2);
+  EXPECT_EQ(here.quarter_turns, 0);
+  EXPECT_GE(here.exact_twins, 2);      // the half turn at least
+  EXPECT_LT(here.distance_deg, 1e-3);  // acos near 1 resolves ~1e-6 deg; a twin is 90+ away
+  const ParamVector half = TurnPlateQuarters(PaperTruth(), 2);
+  const PlateTwin back = NearestPlateTwin(sim.obs, half, PaperTruth(), plate, po, 2);
+  EXPECT_EQ(back.quarter_turns, 2);
+  EXPECT_LT(back.distance_deg, 1e-3);
+  std::printf("exact twins at the truth: %d\n", here.exact_twins);
+}
+
 // Issue 13: a start three pitches over ends at the truth (or exits 1 with the reason), never
 // converged at the wrong place. Table A1 intrinsics and hand-eye, the plate 75 mm over along
 // Y_R: the search after the first blend stage moves it back and the fit converges within the

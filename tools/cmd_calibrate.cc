@@ -89,6 +89,18 @@ int RunCalibrate(int argc, char** argv) {
           s.stage + 1, s.shift_x, s.shift_y, s.score_current, s.score_best);
     }
   }
+  for (const AttemptRecord& a : result.attempts) {
+    std::printf("start tried: %s: %s, DEV %.5f mm, score %.4f%s\n", a.plan.c_str(),
+                a.converged ? "converged" : "not converged", a.dev_mm, a.score,
+                a.kept ? " (kept)" : "");
+  }
+  if (result.plate_quarter_turns != 0) {
+    std::printf(
+        "plate: of %d twins that fit exactly as well (turns of the plate about Z_R), kept the "
+        "one %d deg from the fit's, %.1f deg from the initial plate rotation; no other "
+        "parameter changes\n",
+        result.plate_exact_twins, 90 * result.plate_quarter_turns, result.plate_twin_distance_deg);
+  }
   for (const std::string& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("%s; wrote %s\n", result.converged ? "converged" : "NOT CONVERGED", out_path.c_str());
   if (!report_path.empty() || !ply_path.empty()) {
