@@ -60,6 +60,19 @@ std::string RefusalOfData(const ScanSet& scans, const Observations& obs,
          "deg about Y), or fix the hand-eye parameters";
     return w.str();
   }
+  bool pose_free = false;
+  for (int i = kHandEyeOffset; i < kNumParams; ++i) pose_free |= free[i];
+  const double spacing = PointSpacingAlongLineMm(obs, options.values);
+  const double w_c = options.plate.GrooveHalfWidth(true);
+  if (pose_free && spacing > w_c) {
+    std::ostringstream w;
+    w << "the points are too sparse along the line to find the plate: " << spacing
+      << " mm apart (median), more than half the central grooves' width (" << w_c
+      << " mm), so at most one point of a profile falls across them; lower the column "
+         "reduction (dN = "
+      << options.reduction.dN << ", solver/data_checks.h)";
+    return w.str();
+  }
   const Coverage coverage = PlateCoverage(obs, options.values, options.plate, options.lm.threads);
   if (coverage.on_plate == 0) {
     return "no point lands on the plate at the initial values (0 of " +

@@ -108,4 +108,25 @@ Coverage PlateCoverage(const Observations& obs, const ParamVector& params,
   return c;
 }
 
+double PointSpacingAlongLineMm(const Observations& obs, const ParamVector& params) {
+  const double* intr = params.data() + kIntrinsicOffset;
+  const SensorTrig<double> trig = SensorTrigOf(intr);
+  std::vector<double> along;
+  // At most ~18,000 neighbour pairs (9 from each of ~2,000 profiles): a median needs no more.
+  const size_t step = std::max<size_t>(1, obs.profiles.size() / 2000);
+  for (size_t k = 0; k < obs.profiles.size(); k += step) {
+    const ProfileObservation& p = obs.profiles[k];
+    double prev[3] = {0.0, 0.0, 0.0};
+    for (uint32_t i = p.begin; i < p.end && i < p.begin + 10; ++i) {
+      double q[3];
+      SensorPointOf(obs.sensor_xz, intr, trig, obs.A(i), obs.v[i], q);
+      if (i > p.begin) along.push_back(std::hypot(q[0] - prev[0], q[1] - prev[1], q[2] - prev[2]));
+      std::copy(q, q + 3, prev);
+    }
+  }
+  if (along.empty()) return 0.0;
+  std::nth_element(along.begin(), along.begin() + along.size() / 2, along.end());
+  return along[along.size() / 2];
+}
+
 }  // namespace lpcal

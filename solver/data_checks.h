@@ -15,6 +15,15 @@
 //     plate_from_base (R_0 (R_SZ p + t_SZ) + t_k), in which R_0 t_SZ and the plate's
 //     translation enter only as their sum, so the hand-eye translation is unobservable (and
 //     the hand-eye rotation only as one product with the plate's).
+//   - PointSpacingAlongLineMm: the median distance between neighbouring points of a profile
+//     (in {S}, at the initial intrinsics). The coarse stage finds the plate's place from its
+//     central grooves; points along the line farther apart than their half-width w_c (10.97 mm on
+//     the paper's plate) leave at most one point across the groove each profile crosses, and with
+//     the poses free the fit is refused: at 128x64 on the paper simulation (points 13-15 mm apart)
+//     LM ended in one wrong minimum from all 8 starts, at 64x32 (6.8 mm) it converged from all 8
+//     (docs/benchmarks.md, Figure 10; the spacings from test/calibrate_test.cc). Profiles
+//     may lie farther apart than w_c: 8 profiles per scan (17 mm apart) converge from Table A1
+//     (test/cli_test.sh), the 15 scans crossing the central groove at different places.
 //   - PlateCoverage: the fraction of points that land within the plate's footprint
 //     (|x_R| <= length/2, |y_R| <= width/2) at given parameters; zero at the initial values
 //     means the initial plate or hand-eye pose is far off (or the poses are in another
@@ -59,6 +68,8 @@ struct Coverage {
 };
 Coverage PlateCoverage(const Observations& obs, const ParamVector& params,
                        const PlateGeometry& plate, int threads);
+
+double PointSpacingAlongLineMm(const Observations& obs, const ParamVector& params);
 
 }  // namespace lpcal
 

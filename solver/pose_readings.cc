@@ -66,6 +66,9 @@ PoseConventionVerdict JudgePoseReadings(const ScanSet& scans,
   quick.reduction.dN = dN * std::clamp(scans.width / (60 * dN), 1, 8);
   quick.uncertainty.enabled = false;
   quick.lm.dev_every_iteration = false;
+  // One plan per reading: the retry (lm_calibration.h) would double the time of every wrong
+  // reading, and the verdict's margins were measured without it.
+  quick.lm.retry_with_hand_eye_rotation_held = false;
 
   PoseConventionVerdict verdict;
   verdict.stated = QuickFit(scans, {scans.pose_convention}, quick);

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "model/simulator.h"
+#include "solver/data_checks.h"
 #include "solver/deviation.h"
 #include "solver/simulation_config.h"
 #include "test/small_simulation.h"
@@ -264,6 +265,32 @@ TEST(CalibrateTest, FarOffStartEndsNotConverged) {
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(HasWarning(r, "above DEV_max") || HasWarning(r, "no point lands on the plate"))
       << (r.warnings.empty() ? "" : r.warnings[0]);
+}
+
+// A column reduction that leaves the points of a profile farther apart than half the central
+// grooves' width (10.97 mm) is refused before any solve (solver/data_checks.h). The spacing
+// scales with dN: measured 0.116 mm per column at full density (the median over the paper's
+// stand-offs), 6.8 mm at dN = 64; dN = 128 puts the points ~15 mm apart.
+TEST(CalibrateTest, TooSparseAlongTheLineIsRefused) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+  CalibrationOptions o;
+  const double full =
+      PointSpacingAlongLineMm(BuildObservations(sim.scans, o.clip, o.reduction), o.values);
+  EXPECT_GT(full, 0.08);  // mm per column, the bounds of the stand-offs 75..125 mm
+  EXPECT_LT(full, 0.2);
+  o.reduction.dN = 128;
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_TRUE(HasWarning(r, "too sparse along the line"))
+      << (r.warnings.empty() ? "" : r.warnings[0]);
+  o.reduction.dN = 64;
+  const double at64 =
+      PointSpacingAlongLineMm(BuildObservations(sim.scans, o.clip, o.reduction), o.values);
+  EXPECT_LT(at64, 10.97);
+  EXPECT_NEAR(at64, 64 * full, 0.2 * 64 * full);  // a missing column here and there
+  std::printf("point spacing along the line: %.4f mm per column, %.2f mm at dN = 64\n", full, at64);
 }
 
 // The moments of the accepted deviations, by hand: {-1, 0, 1, 2} (and 9 beyond the gate):

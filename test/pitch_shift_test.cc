@@ -15,23 +15,31 @@
 namespace lpcal {
 namespace {
 
-// base_from_plate turned 90 deg about Z (RZ_BR = 90): X_R points along Y_B and Y_R along
-// -X_B, so (i, j) pitches move the plate's origin by 25 (i Y_B - j X_B) mm; nothing else moves.
-TEST(PitchShiftTest, ShiftMovesTheOriginAlongThePlateAxes) {
+// The paper's truth with a level plate at (10, 20, -30) mm turned rz_deg about Z_B.
+ParamVector LevelPlateAt(double rz_deg) {
   ParamVector v = PaperTruth();
   v[kXBR] = 10.0;
   v[kYBR] = 20.0;
   v[kZBR] = -30.0;
   v[kRXBR] = 0.0;
   v[kRYBR] = 0.0;
-  v[kRZBR] = 90.0;
+  v[kRZBR] = rz_deg;
+  return v;
+}
+
+// base_from_plate turned 90 deg about Z (RZ_BR = 90): X_R points along Y_B and Y_R along
+// -X_B, so (i, j) pitches move the plate's origin by 25 (i Y_B - j X_B) mm; nothing else moves.
+TEST(PitchShiftTest, ShiftMovesTheOriginAlongThePlateAxes) {
+  const ParamVector v = LevelPlateAt(90.0);
   const PlateGeometry plate;  // pitch 25 mm
   const ParamVector s = ShiftPlateByPitches(v, plate, 1, 2);
   EXPECT_NEAR(s[kXBR], 10.0 - 50.0, 1e-12);  // cos/sin of 90 deg: rounding only
   EXPECT_NEAR(s[kYBR], 20.0 + 25.0, 1e-12);
   EXPECT_NEAR(s[kZBR], -30.0, 1e-12);
   for (int i = 0; i < kNumParams; ++i) {
-    if (i < kXBR || i > kZBR) EXPECT_EQ(s[i], v[i]) << ParamName(i);
+    if (i < kXBR || i > kZBR) {
+      EXPECT_EQ(s[i], v[i]) << ParamName(i);
+    }
   }
 }
 
@@ -88,13 +96,7 @@ TEST(PitchShiftTest, TheTruthStaysAndAShiftedPlateIsFoundBack) {
 // A quarter turn about Z_R by hand: RZ_BR 30 -> 120, 210 (= -150), 300 (= -60) deg with a level
 // plate; the translation stays.
 TEST(PitchShiftTest, QuarterTurnsAboutThePlateNormal) {
-  ParamVector v = PaperTruth();
-  v[kXBR] = 10.0;
-  v[kYBR] = 20.0;
-  v[kZBR] = -30.0;
-  v[kRXBR] = 0.0;
-  v[kRYBR] = 0.0;
-  v[kRZBR] = 30.0;
+  const ParamVector v = LevelPlateAt(30.0);
   const double expected[4] = {30.0, 120.0, -150.0, -60.0};
   for (int k = 0; k < 4; ++k) {
     const ParamVector t = TurnPlateQuarters(v, k);
