@@ -159,6 +159,9 @@ TEST(CalibrateTest, EverythingFreeEndsCleanly) {
   CalibrationOptions o;
   o.optimize.fill(true);
   o.lm.max_iterations_per_stage = 30;
+  // One plan: the test is about the structural warnings and the fit's DEV, not the retry
+  // (FarOffStartEndsNotConverged tests that), which would double its time.
+  o.lm.retry_with_hand_eye_rotation_held = false;
   o.lm.dev_every_iteration = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   // The two exactly unobservable directions are named up front.
@@ -255,16 +258,28 @@ TEST(CalibrateTest, ScansMissingThePlateAreRefused) {
 }
 
 // Initial values far beyond what the coarse stages can pull in (the hand-eye turned 90 deg
-// about Z): the fit ends, but not converged and with the service warning.
+// about Z): the fit ends, but not converged and with the service warning, after the retry.
 TEST(CalibrateTest, FarOffStartEndsNotConverged) {
   const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
   CalibrationOptions o;
   o.values[kRZSZ] += 90.0;
+  // 30 iterations a stage (as EverythingFreeEndsCleanly): a failed fit now runs twice (the
+  // retry, solver/lm_calibration.h), with up to 4 pitch-shift reruns each; at 100 iterations
+  // this test took 35 s, the longest of the file.
+  o.lm.max_iterations_per_stage = 30;
   o.lm.dev_every_iteration = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(HasWarning(r, "above DEV_max") || HasWarning(r, "no point lands on the plate"))
       << (r.warnings.empty() ? "" : r.warnings[0]);
+  // The failed fit was retried with the hand-eye rotation held first, and the better of the
+  // two by the truncated score kept (both fail here: measured 0.13 against 0.18).
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].plan, "plan");
+  EXPECT_EQ(r.attempts[1].plan, "hand-eye rotation held first");
+  const int kept = r.attempts[0].kept ? 0 : 1;
+  EXPECT_NE(r.attempts[0].kept, r.attempts[1].kept);
+  EXPECT_LE(r.attempts[kept].score, r.attempts[1 - kept].score + 0.01);  // a tie keeps the first
 }
 
 // A column reduction that leaves the points of a profile farther apart than half the central
