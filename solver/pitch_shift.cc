@@ -83,7 +83,10 @@ PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& v
   for (size_t c = 0; c < score.size(); ++c) {
     if (score[c] < score[best]) best = c;
   }
-  if (score[here] - score[best] < options.min_gain) best = here;  // a tie keeps the place
+  if (score[here] - score[best] < options.min_gain ||
+      score[best] > options.max_ratio * score[here]) {
+    best = here;  // a tie, or no clearly better place, keeps the place
+  }
   result.score_best = score[best];
   result.shift_x = static_cast<int>(best) % side - m;
   result.shift_y = static_cast<int>(best) / side - m;

@@ -33,6 +33,10 @@ struct PitchShiftOptions {
   double cap_mm = 1.0;        // c: the paper's absolute gate (eq. 17, max_dz)
   size_t max_points = 60000;  // the subset's size (every n-th profile)
   double min_gain = 0.01;     // 1 % of the points: far above the noise of S (see the test)
+  // A move also needs S(best) <= max_ratio * S(0, 0): a plate the period misplaced improves
+  // 100-fold (0.27 -> 0.0025, the test); a fit wrong everywhere only by chance (0.42 -> 0.39
+  // on a mislabelled-pose fit), where reruns would cost time and change nothing.
+  double max_ratio = 0.5;
 };
 
 struct PitchShiftResult {
