@@ -1,11 +1,13 @@
 #include "io/config_io.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <optional>
 #include <set>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "io/input_error.h"
@@ -22,6 +24,7 @@ using Reader = JsonReader;
 
 void ParseParameters(const Reader& r, const ojson& params, bool is_result, CalibrationOptions* o) {
   r.ExpectObject(params, "parameters");
+  std::array<std::string, kNumParams> auto_place;  // "parameters.X_SZ.value" where "auto"
   for (auto it = params.begin(); it != params.end(); ++it) {
     const std::string place = "parameters." + it.key();
     const auto index = FindParam(it.key());
@@ -47,7 +50,13 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
       r.KnownKeys(p, place, {"value", "optimize", "weight", "ri", "unit", "comment"});
     }
     if (!p.contains("value")) r.Fail(place, "\"value\" is missing");
-    o->values[i] = r.Number(p["value"], place + ".value");
+    const bool pose = ParamTable()[i].group == ParamGroup::kHandEye ||
+                      ParamTable()[i].group == ParamGroup::kPlate;
+    if (!is_result && pose && p["value"].is_string() && p["value"].get<std::string>() == "auto") {
+      auto_place[i] = place + ".value";  // checked per pose below
+    } else {
+      o->values[i] = r.Number(p["value"], place + ".value");
+    }
     auto optimize = [&](const ojson& v, const std::string& pl) {
       o->optimize[i] = r.Bool(v, pl);
       o->optimize_stated[i] = true;
@@ -68,6 +77,24 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
         r.Fail(pl, "is \"" + unit + "\" but " + it.key() + " is in " + ParamTable()[i].unit);
       }
     });
+  }
+  // "auto": all six of a pose or none (../FORMATS.md).
+  const std::pair<int, StartSource*> poses[] = {{kHandEyeOffset, &o->hand_eye_start},
+                                                {kPlateOffset, &o->plate_start}};
+  for (const auto& [offset, start] : poses) {
+    int first_auto = -1, first_number = -1;
+    for (int i = offset; i < offset + kPoseSize; ++i) {
+      if (!auto_place[i].empty() && first_auto < 0) first_auto = i;
+      if (auto_place[i].empty() && first_number < 0) first_number = i;
+    }
+    if (first_auto < 0) continue;
+    if (first_number >= 0) {
+      r.Fail(auto_place[first_auto],
+             std::string("is \"auto\" but ") + ParamName(first_number) +
+                 " is not: \"auto\" goes on all six parameters of a pose or on none (" +
+                 ParamName(offset) + " ... " + ParamName(offset + kPoseSize - 1) + ")");
+    }
+    *start = StartSource::kAuto;
   }
 }
 
@@ -170,6 +197,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadList("blur_schedule_mm", &lm.blur_schedule_mm);
     s.ReadInteger("blur_profile_stride", &lm.blur_profile_stride);
     s.ReadBool("retry_with_hand_eye_rotation_held", &lm.retry_with_hand_eye_rotation_held);
+    s.ReadBool("fallback_to_auto_start", &lm.fallback_to_auto_start);
     s.ReadList("blend_schedule_mm", &lm.blend_schedule_mm);
     s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
     s.ReadInteger("min_stage_points", &lm.min_stage_points);
@@ -335,6 +363,11 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                             {"weight", o.weight[i]},
                             {"ri", o.ri[i]},
                             {"unit", ParamTable()[i].unit}};
+    const bool auto_start =
+        (i >= kHandEyeOffset && i < kHandEyeOffset + kPoseSize &&
+         o.hand_eye_start == StartSource::kAuto) ||
+        (i >= kPlateOffset && i < kPlateOffset + kPoseSize && o.plate_start == StartSource::kAuto);
+    if (auto_start) params[ParamName(i)]["value"] = "auto";
   }
   j["parameters"] = params;
   j["plate"] = {{"length_x_mm", o.plate.length_x},
@@ -360,6 +393,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"blur_schedule_mm", o.lm.blur_schedule_mm},
                  {"blur_profile_stride", o.lm.blur_profile_stride},
                  {"retry_with_hand_eye_rotation_held", o.lm.retry_with_hand_eye_rotation_held},
+                 {"fallback_to_auto_start", o.lm.fallback_to_auto_start},
                  {"loss", ToString(o.lm.loss)},
                  {"final_stage_gated", o.lm.final_stage_gated},
                  {"final_stage_residual", ToString(o.lm.final_stage_residual)},

@@ -230,7 +230,26 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                         {"score", a.score},
                         {"kept", a.kept}});
   }
+  ojson start = {{"hand_eye", ToString(r.hand_eye_start)}, {"plate", ToString(r.plate_start)}};
+  if (r.auto_start) {  // solver/auto_start.h
+    const AutoStartResult& a = *r.auto_start;
+    start["auto"] = {{"role", r.auto_start_fallback ? "fallback" : "start"},
+                     {"found", a.failure.empty()},
+                     {"failure", a.failure},
+                     {"points", a.points},
+                     {"rotations_scored", a.rotations_scored},
+                     {"rotations_refined", a.rotations_refined},
+                     {"plane_score", a.plane_score},
+                     {"plane_score_next_distinct", a.plane_score_second},
+                     {"period_contrast", a.period_contrast},
+                     {"plate_candidates", a.plate_candidates},
+                     {"in_plane_score", a.in_plane_score},
+                     {"in_plane_score_next", a.in_plane_score_second},
+                     {"plate_exact_twins", a.plate_twins},
+                     {"seconds", a.seconds}};
+  }
   j["solver"] = {{"method", ToString(r.method)},
+                 {"start", start},
                  {"iterations", r.iterations},
                  {"evaluations", r.evaluations},
                  {"jacobian_evaluations", r.jacobian_evaluations},

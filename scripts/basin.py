@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The basin of convergence (issue 13, item 8): N seeded starts around the truth of one
 simulation, each a full `lpcal calibrate`; prints per start the exit code, DEV, the free
-parameter farthest from the truth in reported std, and the share that reached the truth
+parameter farthest from the truth in reported std, the attempt kept (solver.attempts), and the share that reached the truth
 (exit 0 and every free parameter within 3 reported std). A start is counted "wrong-exit-0"
 when lpcal said converged but some parameter is more than 3 std off: that must never happen.
 
@@ -47,9 +47,12 @@ for i in range(a.starts):
     run = subprocess.run([a.lpcal, "calibrate", "--scans", a.scans, "--config", start,
                           "--out", out, "--quiet"], capture_output=True, text=True)
     seconds.append(time.time() - t0)
-    worst, worst_z, dev = "", 0.0, float("nan")
+    worst, worst_z, dev, kept = "", 0.0, float("nan"), "plan"
     if os.path.exists(out):
         r = json.load(open(out))
+        for att in r.get("solver", {}).get("attempts", []):
+            if att.get("kept"):
+                kept = att["plan"]
         dev = r["dev_mm"] if r.get("dev_mm") is not None else float("nan")
         for k, v in r["parameters"].items():
             if v.get("optimized") and v.get("std"):
@@ -62,7 +65,7 @@ for i in range(a.starts):
     wrong += bad
     verdict = "reached" if ok else ("WRONG-EXIT-0" if bad else "not converged")
     print(f"start {i:2d}: exit {run.returncode}  DEV {dev:.5f} mm  worst {worst} "
-          f"{worst_z:.1f} std  {seconds[-1]:.1f} s  {verdict}", flush=True)
+          f"{worst_z:.1f} std  {seconds[-1]:.1f} s  {verdict}  (kept: {kept})", flush=True)
 seconds.sort()
 print(f"reached the truth: {reached} of {a.starts}; converged elsewhere: {wrong}; "
       f"median {seconds[len(seconds) // 2]:.1f} s per calibration")

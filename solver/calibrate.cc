@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "solver/auto_start.h"
 #include "solver/data_checks.h"
 #include "solver/deviation.h"
 #include "solver/lm_calibration.h"
@@ -73,6 +74,12 @@ std::string RefusalOfData(const ScanSet& scans, const Observations& obs,
       << options.reduction.dN << ", solver/data_checks.h)";
     return w.str();
   }
+  return "";
+}
+
+// A start that puts no point on the plate: the reason, or empty (a warning for few).
+std::string RefusalOfStart(const Observations& obs, const CalibrationOptions& options,
+                           std::vector<std::string>* warnings) {
   const Coverage coverage = PlateCoverage(obs, options.values, options.plate, options.lm.threads);
   if (coverage.on_plate == 0) {
     return "no point lands on the plate at the initial values (0 of " +
@@ -184,7 +191,22 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   const Observations obs = BuildObservations(scans, options.clip, options.reduction);
   result.points_used = obs.NumPoints();
   result.profiles_used = obs.profiles.size();
-  const std::string refusal = RefusalOfData(scans, obs, options, &result.warnings);
+  std::string refusal = RefusalOfData(scans, obs, options, &result.warnings);
+  result.hand_eye_start = options.hand_eye_start;
+  result.plate_start = options.plate_start;
+  const bool auto_hand_eye = options.hand_eye_start == StartSource::kAuto;
+  const bool auto_plate = options.plate_start == StartSource::kAuto;
+  if (refusal.empty() && (auto_hand_eye || auto_plate)) {
+    result.auto_start = FindAutoStart(obs, options.values, options.optimize, options.plate,
+                                      auto_hand_eye, auto_plate, options.lm.threads);
+    if (!result.auto_start->failure.empty()) {
+      refusal = result.auto_start->Describe();
+    } else {
+      options.values = result.initial = result.values = result.auto_start->values;
+      options.lm.fallback_to_auto_start = false;  // it would find the same start again
+    }
+  }
+  if (refusal.empty()) refusal = RefusalOfStart(obs, options, &result.warnings);
   if (!refusal.empty()) {
     result.warnings.push_back(refusal);
     result.seconds_total = SecondsSince(t0);
@@ -203,6 +225,10 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   result.stages = std::move(outcome.stages);
   result.shift_searches = std::move(outcome.shift_searches);
   result.attempts = std::move(outcome.attempts);
+  if (outcome.auto_start) {
+    result.auto_start = std::move(outcome.auto_start);
+    result.auto_start_fallback = true;
+  }
   result.plate_quarter_turns = outcome.plate_quarter_turns;
   result.plate_exact_twins = outcome.plate_exact_twins;
   result.plate_twin_distance_deg = outcome.plate_twin_distance_deg;

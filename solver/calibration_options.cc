@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace lpcal {
 
@@ -64,6 +65,20 @@ std::string CalibrationOptions::Check(bool require_free) const {
     if (unit == "mm" && std::abs(values[i]) > 1e4) {
       err << "parameter " << ParamName(i) << " = " << values[i]
           << " mm is beyond 10 m: lengths are in millimetres; ";
+    }
+  }
+  // An automatic start is a starting value: the pose it finds must be free to be fitted.
+  const std::pair<StartSource, int> starts[] = {{hand_eye_start, kHandEyeOffset},
+                                                {plate_start, kPlateOffset}};
+  for (const auto& [source, offset] : starts) {
+    if (source != StartSource::kAuto) continue;
+    for (int i = offset; i < offset + kPoseSize; ++i) {
+      if (!optimize[i]) {
+        err << "parameter " << ParamName(i) << " is \"auto\" but not optimized: an automatic "
+            << "start is only a starting value, so the six parameters of its pose must be "
+               "free; ";
+        break;
+      }
     }
   }
   bool any_free = false;

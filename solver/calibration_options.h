@@ -66,7 +66,8 @@ struct LmOptions {
   std::vector<double> blur_schedule_mm = {12.5};
   int blur_profile_stride = 16;
   // When the fit from the start fails (not converged, DEV above dev_max_mm or more than 5 %
-  // gated out), it is run once more from the same start with the first coarse stage done
+  // gated out) and so does the automatic start's (fallback_to_auto_start, below; tried
+  // first), it is run once more from the same start with the first coarse stage done
   // twice, first with the hand-eye rotation held (when it and the plate are free): the plate
   // and the hand-eye translation take up the plane before the rotation may move. The better
   // of the two (the truncated score of solver/pitch_shift.h) is the result; both are recorded
@@ -77,6 +78,13 @@ struct LmOptions {
   // the truth. Not the first try: from Table A1 at 8 profiles per scan the held stage sent the
   // KUKA simulation of test/cli_test.sh to a wrong minimum that the plain plan avoids.
   bool retry_with_hand_eye_rotation_held = true;
+  // A fit that fails badly (not converged, more than 5 % gated out, or DEV above twice
+  // DEV_max: a DEV just above it is more often a poor cell's right fit) is run once more,
+  // before the retry above, from the automatic
+  // start (solver/auto_start.h) of the poses whose six parameters are free, and the best of
+  // all by the truncated score is kept (solver.attempts). The start a user gave may then be
+  // anywhere: it only chooses among the plate's exact twins.
+  bool fallback_to_auto_start = true;
   // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
   // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at
   // least huber_min_scale_mm. With Gaussian detection noise 3 sigma leaves >99 % of points in
@@ -190,6 +198,11 @@ struct CalibrationOptions {
   // Which optimize flags a configuration stated (io/config_io.h); the others are defaults,
   // which AdaptToPointForm (solver/data_checks.h) may change for the scans' kind.
   ParamFlags optimize_stated{};
+  // "value": "auto" for the six hand-eye or the six plate-pose parameters (all six of a pose
+  // or none): their values are then found from the data before the solve
+  // (solver/auto_start.h) and `values` holds placeholders for them.
+  StartSource hand_eye_start = StartSource::kGiven;
+  StartSource plate_start = StartSource::kGiven;
   ParamVector weight{};  // the paper's eq. 15 weights (used by Powell)
   ParamVector ri{};      // the paper's eq. 16 randomization intervals
   PlateGeometry plate;

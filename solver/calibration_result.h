@@ -6,10 +6,12 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/parameters.h"
+#include "solver/auto_start.h"
 #include "solver/covariance.h"
 #include "solver/deviation.h"
 #include "solver/gum_budget.h"
@@ -98,6 +100,12 @@ struct CalibrationResult {
   // the merit DEV over all points (jacobian_evaluations 0).
   long evaluations = 0;
   long jacobian_evaluations = 0;
+  // Where the hand-eye and the plate starts came from (`initial` holds them either way) and,
+  // for "auto", the search's record (solver/auto_start.h).
+  StartSource hand_eye_start = StartSource::kGiven;
+  StartSource plate_start = StartSource::kGiven;
+  std::optional<AutoStartResult> auto_start;
+  bool auto_start_fallback = false;  // the search ran for a failed fit (lm.fallback_to_auto_start)
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;  // LM: every pitch-shift search, in order
   std::vector<AttemptRecord> attempts;            // LM: both runs when a failed fit was retried

@@ -37,7 +37,8 @@ struct MethodOutcome {
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;
   std::vector<AttemptRecord> attempts;
-  int plate_quarter_turns = 0;  // solver/pitch_shift.h, NearestPlateTwin
+  std::optional<AutoStartResult> auto_start;  // LM: the fallback's search, when it ran
+  int plate_quarter_turns = 0;                // solver/pitch_shift.h, NearestPlateTwin
   int plate_exact_twins = 1;
   double plate_twin_distance_deg = 0.0;
   std::vector<IterationRecord> history;

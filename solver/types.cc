@@ -27,6 +27,8 @@ constexpr Named<CovarianceType> kCovarianceTypes[] = {
 constexpr Named<MonteCarloMode> kMonteCarloModes[] = {{MonteCarloMode::kNoise, "noise"},
                                                       {MonteCarloMode::kStarts, "starts"},
                                                       {MonteCarloMode::kHandEye, "hand-eye"}};
+constexpr Named<StartSource> kStartSources[] = {{StartSource::kGiven, "given"},
+                                                {StartSource::kAuto, "auto"}};
 
 template <typename E, size_t N>
 const char* NameOf(const Named<E> (&table)[N], E value) {
@@ -70,6 +72,7 @@ LPCAL_ENUM_STRINGS(ResidualForm, kResidualForms)
 LPCAL_ENUM_STRINGS(LinearSolver, kLinearSolvers)
 LPCAL_ENUM_STRINGS(CovarianceType, kCovarianceTypes)
 LPCAL_ENUM_STRINGS(MonteCarloMode, kMonteCarloModes)
+LPCAL_ENUM_STRINGS(StartSource, kStartSources)
 
 #undef LPCAL_ENUM_STRINGS
 

@@ -28,12 +28,17 @@ enum class CovarianceType { kRobot, kIndependent };
 // lpcal montecarlo --mode (solver/monte_carlo.h).
 enum class MonteCarloMode { kNoise, kStarts, kHandEye };
 
+// Where a pose's starting values come from: the configuration's numbers, or the data
+// ("value": "auto", solver/auto_start.h). The names are those of the result's record.
+enum class StartSource { kGiven, kAuto };
+
 const char* ToString(SolverMethod value);
 const char* ToString(LossType value);
 const char* ToString(ResidualForm value);
 const char* ToString(LinearSolver value);
 const char* ToString(CovarianceType value);
 const char* ToString(MonteCarloMode value);
+const char* ToString(StartSource value);
 
 // false (and *value unchanged) when `name` is none of the choices.
 bool FromString(const std::string& name, SolverMethod* value);
@@ -42,6 +47,7 @@ bool FromString(const std::string& name, ResidualForm* value);
 bool FromString(const std::string& name, LinearSolver* value);
 bool FromString(const std::string& name, CovarianceType* value);
 bool FromString(const std::string& name, MonteCarloMode* value);
+bool FromString(const std::string& name, StartSource* value);
 
 // The names of every choice of the enum of `any`, quoted: "\"a\", \"b\" or \"c\"".
 std::string Choices(SolverMethod any);
@@ -50,6 +56,7 @@ std::string Choices(ResidualForm any);
 std::string Choices(LinearSolver any);
 std::string Choices(CovarianceType any);
 std::string Choices(MonteCarloMode any);
+std::string Choices(StartSource any);
 
 }  // namespace lpcal
 

@@ -22,6 +22,7 @@ lpcal_test(pose_readings_test lpcal_io)
 lpcal_test(sensor_xz_test lpcal_io)
 lpcal_test(import_test lpcal_io)
 lpcal_test(pitch_shift_test lpcal_solver)
+lpcal_test(auto_start_test lpcal_solver)
 
 # find_package(lpcal) from an installed tree. A sanitized lpcal needs the sanitizer runtime in
 # the consumer's link too.
@@ -47,6 +48,15 @@ add_test(NAME report_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:lpcal>)
 
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lpcal>)
+
+# The longest tests first (ctest -j runs higher COST first while a fresh clone has no timing
+# record of its own): started last, cli_test ran alone for its last 15 minutes under the
+# sanitizers. The figures are their CPU seconds relative to each other, not limits.
+set_tests_properties(cli_test PROPERTIES COST 1000)
+set_tests_properties(calibrate_test PROPERTIES COST 900)
+set_tests_properties(auto_start_test PROPERTIES COST 500)
+set_tests_properties(powell_test determinism_test covariance_test pose_readings_test
+                     PROPERTIES COST 300)
 
 if(LPCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

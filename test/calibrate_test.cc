@@ -159,9 +159,11 @@ TEST(CalibrateTest, EverythingFreeEndsCleanly) {
   CalibrationOptions o;
   o.optimize.fill(true);
   o.lm.max_iterations_per_stage = 30;
-  // One plan: the test is about the structural warnings and the fit's DEV, not the retry
-  // (FarOffStartEndsNotConverged tests that), which would double its time.
+  // One plan: the test is about the structural warnings and the fit's DEV, not the retry and
+  // the fallback (FarOffStartEndsAtTheTruthFromTheAutomaticStart tests them), which would
+  // triple its time.
   o.lm.retry_with_hand_eye_rotation_held = false;
+  o.lm.fallback_to_auto_start = false;
   o.lm.dev_every_iteration = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   // The two exactly unobservable directions are named up front.
@@ -258,28 +260,57 @@ TEST(CalibrateTest, ScansMissingThePlateAreRefused) {
 }
 
 // Initial values far beyond what the coarse stages can pull in (the hand-eye turned 90 deg
-// about Z): the fit ends, but not converged and with the service warning, after the retry.
-TEST(CalibrateTest, FarOffStartEndsNotConverged) {
+// about Z): the plan fails, and the try from the automatic start (solver/auto_start.h) that
+// follows reaches the truth (the retry with the hand-eye rotation held is then not needed).
+TEST(CalibrateTest, FarOffStartEndsAtTheTruthFromTheAutomaticStart) {
   const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
   CalibrationOptions o;
+  HoldFixedAtTruth(PaperTruth(), &o);
   o.values[kRZSZ] += 90.0;
-  // 30 iterations a stage (as EverythingFreeEndsCleanly): a failed fit now runs twice (the
-  // retry, solver/lm_calibration.h), with up to 4 pitch-shift reruns each; at 100 iterations
-  // this test took 35 s, the longest of the file.
+  // 30 iterations a stage: a failed fit runs again, each run with up to 4 pitch-shift reruns;
+  // at 100 iterations a failing run took 17 s.
   o.lm.max_iterations_per_stage = 30;
   o.lm.dev_every_iteration = false;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  EXPECT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].plan, "plan");
+  EXPECT_EQ(r.attempts[1].plan, "automatic start");
+  EXPECT_FALSE(r.attempts[0].kept);
+  EXPECT_TRUE(r.attempts[1].kept);
+  // Kept by the truncated score: the failed run scores far worse (0.13 measured, against
+  // 0.002 at the truth on this data).
+  EXPECT_LT(r.attempts[1].score, 0.5 * r.attempts[0].score);
+  ASSERT_TRUE(r.auto_start.has_value());
+  EXPECT_TRUE(r.auto_start_fallback);
+  EXPECT_EQ(r.hand_eye_start, StartSource::kGiven);
+  // At the truth, not in a wrong minimum (a groove pitch, 25 mm; tens of degrees away): the
+  // tolerances of FarStartConvergesThroughCoarseStages.
+  EXPECT_LT(MaxAbs(r.values, PaperTruth(), {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}), 2.0);
+  EXPECT_LT(MaxAbs(r.values, PaperTruth(), {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.5);
+}
+
+// With the automatic start off, the failed fit is retried with the hand-eye rotation held
+// first, and the better of the two by the truncated score is kept (both fail here).
+TEST(CalibrateTest, WithoutTheAutomaticStartAFarOffStartEndsNotConverged) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+  CalibrationOptions o;
+  HoldFixedAtTruth(PaperTruth(), &o);
+  o.values[kRZSZ] += 90.0;
+  o.lm.max_iterations_per_stage = 30;
+  o.lm.dev_every_iteration = false;
+  o.lm.fallback_to_auto_start = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(HasWarning(r, "above DEV_max") || HasWarning(r, "no point lands on the plate"))
       << (r.warnings.empty() ? "" : r.warnings[0]);
-  // The failed fit was retried with the hand-eye rotation held first, and the better of the
-  // two by the truncated score kept (both fail here: measured 0.13 against 0.18).
   ASSERT_EQ(r.attempts.size(), 2u);
   EXPECT_EQ(r.attempts[0].plan, "plan");
   EXPECT_EQ(r.attempts[1].plan, "hand-eye rotation held first");
   const int kept = r.attempts[0].kept ? 0 : 1;
   EXPECT_NE(r.attempts[0].kept, r.attempts[1].kept);
   EXPECT_LE(r.attempts[kept].score, r.attempts[1 - kept].score + 0.01);  // a tie keeps the first
+  EXPECT_FALSE(r.auto_start.has_value());
 }
 
 // A column reduction that leaves the points of a profile farther apart than half the central

@@ -31,6 +31,27 @@ grep -Eq '^tool: X [0-9.-]+  Y ' "$WORK/out" || fail "calibrate did not print th
 expect_exit 0 "reconstruct" "$LPCAL" reconstruct --scans "$WORK/scans.json" \
   --calibration "$WORK/result.json" --out "$WORK/cloud.ply"
 head -c 200 "$WORK/cloud.ply" | grep -q "format binary_little_endian 1.0" || fail "ply header"
+# "value": "auto" for both poses (../FORMATS.md): found from the data, the same minimum; the
+# start is printed and recorded.
+sed -E '/"(X|Y|Z|RX|RY|RZ)_(SZ|BR)": \{/,/\}/s/"value": [-0-9.e]+/"value": "auto"/' \
+  "$WORK/config.json" > "$WORK/auto.json"
+[ "$(grep -c '"value": "auto"' "$WORK/auto.json")" = 12 ] || fail "auto config not made"
+expect_exit 0 "calibrate auto" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/auto.json" \
+  --out "$WORK/result-auto.json"
+grep -q "start: hand-eye auto, plate auto" "$WORK/out" || fail "auto start not printed"
+grep -q "found hand-eye  X_SZ..RZ_SZ" "$WORK/out" || fail "found hand-eye not printed"
+grep -q '"hand_eye": "auto"' "$WORK/result-auto.json" || fail "auto start not recorded"
+grep -q '"dev_mm": '"$(grep -o '"dev_mm": [0-9.]*' "$WORK/result.json" | head -1 | cut -c11-15)" \
+  "$WORK/result-auto.json" || fail "auto start ended at another DEV"
+sed -E '/"RZ_SZ": \{/,/\}/s/"value": "auto"/"value": -130/' "$WORK/auto.json" > "$WORK/auto5.json"
+expect_exit 2 "auto on five" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/auto5.json" \
+  --out "$WORK/r-auto5.json"
+grep -q 'goes on all six parameters of a pose or on none' "$WORK/err" || fail "auto on five not named"
+[ ! -e "$WORK/r-auto5.json" ] || fail "refused auto config wrote a result"
+expect_exit 0 "init-config auto" "$LPCAL" init-config --auto-start both --out "$WORK/init-auto.json"
+[ "$(grep -c '"value": "auto"' "$WORK/init-auto.json")" = 12 ] || fail "init-config --auto-start"
+expect_exit 2 "init-config bad auto" "$LPCAL" init-config --auto-start some --out "$WORK/init-bad.json"
+expect_msg "must be hand-eye, plate, both or none" "init-config --auto-start some"
 # A result is accepted as a configuration (warm start).
 expect_exit 0 "calibrate from result" "$LPCAL" calibrate --scans "$WORK/scans.json" \
   --config "$WORK/result.json" --out "$WORK/result2.json" --quiet

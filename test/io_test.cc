@@ -286,6 +286,34 @@ TEST(ConfigIoTest, Defects) {
   ExpectConfigError(R"({"format": "lpcal-config/1", "plate": {"radius_mm": 3}})", "groove");
 }
 
+// "value": "auto" (../FORMATS.md): all six of a pose or none, only on pose parameters, only
+// on free ones; written back as "auto".
+TEST(ConfigIoTest, AutoStarts) {
+  auto pose_text = [](int offset, int count, const char* extra) {
+    std::string t = R"({"format": "lpcal-config/1", "parameters": {)";
+    for (int i = offset; i < offset + count; ++i) {
+      t += std::string(i > offset ? "," : "") + "\"" + ParamName(i) + "\": {\"value\": \"auto\"" +
+           extra + "}";
+    }
+    return t + "}}";
+  };
+  const CalibrationOptions o =
+      ParseConfig(nlohmann::ordered_json::parse(pose_text(kPlateOffset, kPoseSize, "")), "c");
+  EXPECT_EQ(o.plate_start, StartSource::kAuto);
+  EXPECT_EQ(o.hand_eye_start, StartSource::kGiven);
+  const nlohmann::ordered_json back = ConfigToJson(o);
+  EXPECT_EQ(back["parameters"]["RZ_BR"]["value"], "auto");
+  EXPECT_TRUE(back["parameters"]["RZ_SZ"]["value"].is_number());
+  EXPECT_EQ(ParseConfig(back, "c").plate_start, StartSource::kAuto);
+  ExpectConfigError(pose_text(kHandEyeOffset, 5, "").c_str(),
+                    "parameters.X_SZ.value: is \"auto\" but RZ_SZ is not: \"auto\" goes on all "
+                    "six parameters of a pose or on none (X_SZ ... RZ_SZ)");
+  ExpectConfigError(pose_text(kHandEyeOffset, kPoseSize, ", \"optimize\": false").c_str(),
+                    "parameter X_SZ is \"auto\" but not optimized");
+  ExpectConfigError(R"({"format": "lpcal-config/1", "parameters": {"f": {"value": "auto"}}})",
+                    "parameters.f.value: must be a number");
+}
+
 TEST(ConfigIoTest, NothingFree) {
   std::string text = R"({"format": "lpcal-config/1", "parameters": {)";
   for (int i = 0; i < kNumParams; ++i) {

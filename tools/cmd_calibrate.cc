@@ -80,6 +80,23 @@ int RunCalibrate(int argc, char** argv) {
       result.gate_mm);
   std::printf("%d iterations in %zu stages, %.1f s\n", result.iterations, result.stages.size(),
               result.seconds_total);
+  std::printf("start: hand-eye %s, plate %s\n", ToString(result.hand_eye_start),
+              ToString(result.plate_start));
+  if (result.auto_start && (result.auto_start_fallback || result.auto_start->failure.empty())) {
+    std::printf("%s%s\n", result.auto_start_fallback ? "the fit failed from the given start: " : "",
+                result.auto_start->Describe().c_str());
+  }
+  if (result.auto_start && result.auto_start->failure.empty()) {
+    const ParamVector& v = result.auto_start->values;
+    if (result.auto_start->hand_eye) {
+      std::printf("  found hand-eye  X_SZ..RZ_SZ  %.2f %.2f %.2f mm  %.2f %.2f %.2f deg\n", v[kXSZ],
+                  v[kYSZ], v[kZSZ], v[kRXSZ], v[kRYSZ], v[kRZSZ]);
+    }
+    if (result.auto_start->plate) {
+      std::printf("  found plate     X_BR..RZ_BR  %.2f %.2f %.2f mm  %.2f %.2f %.2f deg\n", v[kXBR],
+                  v[kYBR], v[kZBR], v[kRXBR], v[kRYBR], v[kRZBR]);
+    }
+  }
   for (const ShiftSearchRecord& s : result.shift_searches) {
     if (s.applied) {
       std::printf(

@@ -18,11 +18,25 @@ int RunInitConfig(int argc, char** argv) {
              {"points", "FORM",
               "image_v (a camera + laser: the camera's intrinsics free as in the paper) or "
               "sensor_xz (a factory-calibrated profilometer: no camera; sx, sz fixed at 1)",
-              "image_v"}});
+              "image_v"},
+             {"auto-start", "POSES",
+              "write \"value\": \"auto\" for these poses, found from the scans "
+              "(docs/model.md, Automatic starts): hand-eye, plate, both or none",
+              "none"}});
   if (!args.Parse(argc, argv)) return 0;
   const std::string out = args.Required("out");
   const PointForm points = ParseChoice("--points", args.Get("points"), PointForm::kImageV);
   CalibrationOptions options;
+  const std::string auto_start = args.Get("auto-start");
+  if (auto_start != "none" && auto_start != "hand-eye" && auto_start != "plate" &&
+      auto_start != "both") {
+    throw UsageError("--auto-start must be hand-eye, plate, both or none, is \"" + auto_start +
+                     "\"");
+  }
+  if (auto_start == "hand-eye" || auto_start == "both") {
+    options.hand_eye_start = StartSource::kAuto;
+  }
+  if (auto_start == "plate" || auto_start == "both") options.plate_start = StartSource::kAuto;
   // Written as held, so that the file says so (solver/data_checks.h, AdaptToPointForm).
   AdaptToPointForm(points, &options);
   WriteConfigFile(options,

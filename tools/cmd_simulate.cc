@@ -37,6 +37,12 @@ int RunSimulate(int argc, char** argv) {
              {"dropouts", "FRACTION", "share of detections dropped", "0"},
              {"plate-pose", "X,Y,Z,RX,RY,RZ",
               "the plate's true pose base_from_plate (mm, deg; default: the paper's)", ""},
+             {"hand-eye", "X,Y,Z,RX,RY,RZ",
+              "the sensor's true pose in the flange flange_from_sensor (mm, deg; default: the "
+              "paper's; the configuration's start stays Table A1's, as after a remount)",
+              ""},
+             {"standoff-shift", "MM",
+              "added to the paper plan's stand-offs (75, 100, 125 mm) of every scan", "0"},
              {"pose-convention", "NAME",
               "the robot poses' convention in the scans file (docs/formats.md)", "xyz_fixed_deg"},
              {"points", "FORM",
@@ -61,6 +67,13 @@ int RunSimulate(int argc, char** argv) {
     if (pose.size() != kPoseSize) throw UsageError("--plate-pose needs 6 numbers: x,y,z,rx,ry,rz");
     for (int k = 0; k < kPoseSize; ++k) o.truth[kPlateOffset + k] = pose[k];
   }
+  if (args.Has("hand-eye")) {
+    const std::vector<double> pose = ParseNumberList(args.Get("hand-eye"), "--hand-eye");
+    if (pose.size() != kPoseSize) throw UsageError("--hand-eye needs 6 numbers: x,y,z,rx,ry,rz");
+    for (int k = 0; k < kPoseSize; ++k) o.truth[kHandEyeOffset + k] = pose[k];
+  }
+  const double standoff_shift = args.GetDouble("standoff-shift");
+  for (ScanPlanEntry& e : o.plan) e.standoff_mm += standoff_shift;
   o.profiles_per_scan = args.GetInt("profiles");
   if (o.profiles_per_scan < 2) throw UsageError("--profiles must be at least 2");
   // Keep the paper's 120 mm scan length at any density.
