@@ -262,8 +262,7 @@ TEST(CalibrateTest, ScansMissingThePlateAreRefused) {
 // Initial values far beyond what the coarse stages can pull in (the hand-eye turned 90 deg
 // about Z): the plan fails, and the try from the automatic start (solver/auto_start.h) that
 // follows reaches the truth (the retry with the hand-eye rotation held is then not needed).
-TEST(CalibrateTest, FarOffStartEndsAtTheTruthFromTheAutomaticStart) {
-  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+CalibrationOptions FarOffStart() {
   CalibrationOptions o;
   HoldFixedAtTruth(PaperTruth(), &o);
   o.values[kRZSZ] += 90.0;
@@ -271,15 +270,20 @@ TEST(CalibrateTest, FarOffStartEndsAtTheTruthFromTheAutomaticStart) {
   // at 100 iterations a failing run took 17 s.
   o.lm.max_iterations_per_stage = 30;
   o.lm.dev_every_iteration = false;
-  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  return o;
+}
+
+TEST(CalibrateTest, FarOffStartEndsAtTheTruthFromTheAutomaticStart) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, FarOffStart());
   EXPECT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
   ASSERT_EQ(r.attempts.size(), 2u);
   EXPECT_EQ(r.attempts[0].plan, "plan");
   EXPECT_EQ(r.attempts[1].plan, "automatic start");
   EXPECT_FALSE(r.attempts[0].kept);
   EXPECT_TRUE(r.attempts[1].kept);
-  // Kept by the truncated score: the failed run scores far worse (0.13 measured, against
-  // 0.002 at the truth on this data).
+  // Kept by the truncated score: the failed run scores far worse (measured 0.131 against
+  // 0.0025 from the automatic start).
   EXPECT_LT(r.attempts[1].score, 0.5 * r.attempts[0].score);
   ASSERT_TRUE(r.auto_start.has_value());
   EXPECT_TRUE(r.auto_start_fallback);
@@ -294,11 +298,7 @@ TEST(CalibrateTest, FarOffStartEndsAtTheTruthFromTheAutomaticStart) {
 // first, and the better of the two by the truncated score is kept (both fail here).
 TEST(CalibrateTest, WithoutTheAutomaticStartAFarOffStartEndsNotConverged) {
   const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
-  CalibrationOptions o;
-  HoldFixedAtTruth(PaperTruth(), &o);
-  o.values[kRZSZ] += 90.0;
-  o.lm.max_iterations_per_stage = 30;
-  o.lm.dev_every_iteration = false;
+  CalibrationOptions o = FarOffStart();
   o.lm.fallback_to_auto_start = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   EXPECT_FALSE(r.converged);
