@@ -599,7 +599,6 @@ AutoStartResult FindAutoStart(const Observations& obs, const ParamVector& values
     const double offset =
         curvature < 0.0 ? std::clamp(0.5 * (pm - pp) / curvature, -0.5, 0.5) : 0.0;
     const double psi = (peak + offset) * kYawStepDeg;
-    result.yaw_deg = psi;
     result.period_contrast = period_power(psi) / (2.0 * static_cast<double>(deep.size()) *
                                                   static_cast<double>(deep.size()));
 
@@ -642,6 +641,8 @@ AutoStartResult FindAutoStart(const Observations& obs, const ParamVector& values
     result.plate_candidates = static_cast<int>(candidates.size());
     const double cap2 = kCapMm * kCapMm;
     ParallelFor(candidates.size(), threads, [&](size_t begin, size_t end) {
+      // lift = h - Ref of each point on the footprint, once: its median is the plate's height
+      // z0, and e = Ref - (h - z0) = z0 - lift.
       std::vector<double> lift;
       for (size_t c = begin; c < end; ++c) {
         PlateCandidate& cand = candidates[c];
@@ -652,17 +653,8 @@ AutoStartResult FindAutoStart(const Observations& obs, const ParamVector& values
           if (geometry.Contains(xr, yr)) lift.push_back(h[k] - ExactPlateHeight(geometry, xr, yr));
         }
         cand.z0 = Percentile(lift, 0.5);
-        double sum = 0.0;
-        for (size_t k = 0; k < sample.size(); ++k) {
-          const double xr = cand.x_axis.dot(x[k]) - cand.cx;
-          const double yr = cand.y_axis.dot(x[k]) - cand.cy;
-          if (!geometry.Contains(xr, yr)) {
-            sum += cap2;
-            continue;
-          }
-          const double e = ExactPlateHeight(geometry, xr, yr) - (h[k] - cand.z0);
-          sum += std::min(e * e, cap2);
-        }
+        double sum = cap2 * static_cast<double>(sample.size() - lift.size());  // off the plate
+        for (double l : lift) sum += std::min((cand.z0 - l) * (cand.z0 - l), cap2);
         cand.score = sum / (static_cast<double>(sample.size()) * cap2);
       }
     });

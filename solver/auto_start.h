@@ -73,7 +73,6 @@ struct AutoStartResult {
   int rotations_refined = 0;           // the best that were refined with Q free
   double plane_score = 0.0;            // the top-face cost per point (mm^2) of the kept one
   double plane_score_second = 0.0;     // that of the best refined one > 20 deg from it (0: none)
-  double yaw_deg = 0.0;                // psi in the plane's own in-plane frame
   double period_contrast = 0.0;        // P(psi) / (2 N_deep^2): 1 for every deep point on an axis
   int plate_candidates = 0;            // quarter turns x pitch shifts scored
   double in_plane_score = 0.0;         // the kept candidate's S / (N cap^2)

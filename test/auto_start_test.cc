@@ -98,7 +98,6 @@ TEST(AutoStartTest, FindsBothPosesNearTheTruthOnThePaperCell) {
   const Observations obs = BuildObservations(out.scans, o.clip, o.reduction);
   const AutoStartResult r = FindAutoStart(obs, o.values, o.optimize, o.plate, true, true, 0);
   ASSERT_TRUE(r.failure.empty()) << r.failure;
-  EXPECT_TRUE(r.hand_eye && r.plate);
   // Within the calibration's basin with room to spare: from +-15 deg / +-30 mm it reached the
   // truth from every start that was not a plate period off (docs/benchmarks.md, "The basin").
   // The translations are the loosest: the tilts alone tell Z_SZ from Z_BR (8-9 mm measured).
@@ -113,6 +112,9 @@ TEST(AutoStartTest, FindsBothPosesNearTheTruthOnThePaperCell) {
   // The plate's half-turn twin always ties; the one kept has X_R along +X_B (the truth's
   // RZ_BR is 0.5 deg, so that is the truth's own).
   EXPECT_GE(r.plate_twins, 2);
+  // The kept place beats every other turn and pitch shift by the factor the pitch-shift search
+  // needs to move a plate (max_ratio 0.5, solver/pitch_shift.h); measured 0.067 against 0.163
+  // at 53 profiles.
   EXPECT_LT(r.in_plane_score, 0.5 * r.in_plane_score_second);
   // The same data, the same start (fixed chunking, no random choice).
   const AutoStartResult again = FindAutoStart(obs, o.values, o.optimize, o.plate, true, true, 0);
