@@ -207,6 +207,8 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadNumber("huber_scale_mm", &lm.huber_scale_mm);
     s.ReadNumber("huber_auto_factor", &lm.huber_auto_factor);
     s.ReadNumber("huber_min_scale_mm", &lm.huber_min_scale_mm);
+    s.ReadNumber("cauchy_scale_mm", &lm.cauchy_scale_mm);
+    s.ReadNumber("cauchy_auto_factor", &lm.cauchy_auto_factor);
     s.ReadInteger("max_iterations_per_stage", &lm.max_iterations_per_stage);
     s.ReadNumber("function_tolerance", &lm.function_tolerance);
     s.ReadNumber("parameter_tolerance", &lm.parameter_tolerance);
@@ -400,6 +402,8 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"huber_scale_mm", o.lm.huber_scale_mm},
                  {"huber_auto_factor", o.lm.huber_auto_factor},
                  {"huber_min_scale_mm", o.lm.huber_min_scale_mm},
+                 {"cauchy_scale_mm", o.lm.cauchy_scale_mm},
+                 {"cauchy_auto_factor", o.lm.cauchy_auto_factor},
                  {"max_iterations_per_stage", o.lm.max_iterations_per_stage},
                  {"function_tolerance", o.lm.function_tolerance},
                  {"parameter_tolerance", o.lm.parameter_tolerance},

@@ -132,6 +132,9 @@ std::string CalibrationOptions::Check(bool require_free) const {
       !(lm.huber_scale_mm >= 0.0)) {
     err << "solver: Huber scale settings must be positive; ";
   }
+  if (!(lm.cauchy_auto_factor > 0.0) || !(lm.cauchy_scale_mm >= 0.0)) {
+    err << "solver: Cauchy scale settings must be positive; ";
+  }
   if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";
   if (lm.max_pitch_shift_reruns < 0) err << "solver.max_pitch_shift_reruns must be >= 0; ";
   if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||

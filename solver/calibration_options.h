@@ -85,14 +85,20 @@ struct LmOptions {
   // all by the truncated score is kept (solver.attempts). The start a user gave may then be
   // anywhere: it only chooses among the plate's exact twins.
   bool fallback_to_auto_start = true;
-  // Huber loss on every residual; scale <= 0 means automatic: huber_auto_factor times the
-  // robust sigma (1.4826 * median |e|) of the residuals at the start of each stage, but at
-  // least huber_min_scale_mm. With Gaussian detection noise 3 sigma leaves >99 % of points in
-  // the quadratic zone (efficiency close to least squares) while gross outliers count linearly.
-  LossType loss = LossType::kHuber;
+  // The robust loss of the stages before the final one (solver/point_loss.h). Its scale c,
+  // when the configured scale is <= 0, is automatic: the factor times the robust sigma
+  // (1.4826 * median |e|) of the residuals at the start of each stage, but at least
+  // huber_min_scale_mm (for either loss).
+  // - "cauchy" (the default; cauchy_auto_factor 2.385 is the 95 % efficiency point under
+  //   Gaussian noise): redescending, so gross outliers (a reflection, a second line: 1-10 %
+  //   of the points tens of mm off) pull on the coarse and blend stages as c^2/e, not as c.
+  //   Measured in docs/model.md ("Loss") and docs/benchmarks.md (the basin with outliers).
+  // - "huber" (huber_auto_factor 3: > 99 % of Gaussian points in the quadratic zone): each
+  //   outlier pulls with the constant force c; 10 % of them moved a coarse stage.
+  LossType loss = LossType::kCauchy;
   // The final stage minimizes the squares of the residuals that the gate (eq. 17) accepts at
-  // its start instead of the Huber cost: with the height form the reported DEV itself, with
-  // the detection form its d ~ e (solver/profile_cost.h).
+  // its start instead of the robust cost: with the height form the reported DEV itself, with
+  // the detection form its d ~ e (solver/profile_cost.h). false: `loss` there too.
   bool final_stage_gated = true;
   // The final stage's residual (solver/profile_cost.h): "detection", the deviation along the
   // detected row v where the noise is, in mm (no errors-in-variables bias: with "height"
@@ -102,6 +108,8 @@ struct LmOptions {
   double huber_scale_mm = 0.0;
   double huber_auto_factor = 3.0;
   double huber_min_scale_mm = 0.02;
+  double cauchy_scale_mm = 0.0;
+  double cauchy_auto_factor = 2.385;
   int max_iterations_per_stage = 100;
   // Relative cost change that ends the final stage. 1e-9 of the cost is, at 4 M points and the
   // paper's noise, a parameter step of ~0.03 standard deviations: converged for any use.

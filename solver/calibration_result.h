@@ -39,8 +39,9 @@ struct StageRecord {
   double blend_mm = 0.0;
   double blur_mm = 0.0;
   bool extrinsics_only = false;
-  double huber_scale_mm = 0.0;  // 0: no Huber loss
-  double gate_mm = 0.0;         // > 0: squares gated at this |e| (the final stage)
+  LossType loss = LossType::kNone;  // the robust loss of a stage before the final one
+  double loss_scale_mm = 0.0;       // its scale c (solver/point_loss.h); 0: no such loss
+  double gate_mm = 0.0;             // > 0: squares gated at this |e| (the final stage)
   ResidualForm residual = ResidualForm::kHeight;  // solver/profile_cost.h
   int profile_stride = 1;                         // every n-th profile was used in this stage
   int iterations = 0;

@@ -213,15 +213,12 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
   if (ls.is_final && options.lm.final_stage_gated) {
     stage.gate_mm = dev_before.gate_mm;
     loss = PointLoss::Gated(dev_before.gate_mm);
-  } else if (options.lm.loss == LossType::kHuber) {
-    double scale = options.lm.huber_scale_mm;
-    if (scale <= 0.0) {
-      const double sigma =
-          RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads));
-      scale = std::max(options.lm.huber_min_scale_mm, options.lm.huber_auto_factor * sigma);
-    }
-    stage.huber_scale_mm = scale;
-    loss = PointLoss::Huber(scale);
+  } else {
+    loss = ConfiguredLoss(options.lm, [&] {
+      return RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads));
+    });
+    stage.loss = options.lm.loss;
+    stage.loss_scale_mm = loss.scale;
   }
   std::unique_ptr<ceres::Problem> problem = cp->Build(
       ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form, ls.hold_hand_eye_rotation);

@@ -10,19 +10,13 @@
 #include <sstream>
 
 #include "solver/deviation.h"
+#include "solver/median.h"
 #include "solver/observations.h"
 #include "solver/uniform.h"
 
 namespace lpcal {
 
 namespace {
-
-double Median(std::vector<double> x) {
-  if (x.empty()) return std::nan("");
-  std::sort(x.begin(), x.end());
-  const size_t n = x.size();
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 // Sample standard deviation (n - 1), NaN with fewer than two values.
 double SampleStd(const std::vector<double>& x) {

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "solver/median.h"
 #include "solver/simulation_config.h"
 #include "solver/uniform.h"
 
@@ -23,14 +24,6 @@ std::string MonteCarloOptions::Check() const {
 }
 
 namespace {
-
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // The hand-eye offset of run r: U(+-spread) per free hand-eye parameter, from its own seed.
 ParamVector HandEyeOffset(const MonteCarloOptions& o, int r) {

@@ -14,7 +14,8 @@ struct Named {
 
 constexpr Named<SolverMethod> kSolverMethods[] = {{SolverMethod::kLm, "lm"},
                                                   {SolverMethod::kPowell, "powell"}};
-constexpr Named<LossType> kLossTypes[] = {{LossType::kHuber, "huber"}, {LossType::kNone, "none"}};
+constexpr Named<LossType> kLossTypes[] = {
+    {LossType::kCauchy, "cauchy"}, {LossType::kHuber, "huber"}, {LossType::kNone, "none"}};
 constexpr Named<ResidualForm> kResidualForms[] = {{ResidualForm::kHeight, "height"},
                                                   {ResidualForm::kDetection, "detection"}};
 constexpr Named<LinearSolver> kLinearSolvers[] = {

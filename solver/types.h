@@ -12,8 +12,9 @@ namespace lpcal {
 // solver.method: Ceres' Levenberg-Marquardt, or the paper's Powell method.
 enum class SolverMethod { kLm, kPowell };
 
-// solver.loss: the loss of the stages before the final one.
-enum class LossType { kHuber, kNone };
+// solver.loss: the loss of the stages before the final one (solver/point_loss.h), and of the
+// final one when it is not gated.
+enum class LossType { kCauchy, kHuber, kNone };
 
 // solver.final_stage_residual (solver/profile_cost.h): the height deviation e, or the
 // deviation along the detected row v.

@@ -23,6 +23,7 @@ lpcal_test(sensor_xz_test lpcal_io)
 lpcal_test(import_test lpcal_io)
 lpcal_test(pitch_shift_test lpcal_solver)
 lpcal_test(auto_start_test lpcal_solver)
+lpcal_test(basin_benchmark_test lpcal_solver)
 
 # find_package(lpcal) from an installed tree. A sanitized lpcal needs the sanitizer runtime in
 # the consumer's link too.

@@ -69,6 +69,19 @@ grep -q "32x8: Powell/LM median wall time" "$WORK/out" || fail "bench table lack
 grep -q "\[4/4\] 32x8 powell" "$WORK/err" || fail "bench progress"
 expect_exit 0 "bench single" "$LPCAL" bench --single --scans "$WORK/scans.json" --config "$WORK/config.json"
 grep -q "peak memory" "$WORK/out" || fail "bench --single"
+# The basin: one near start here (a far one costs up to a minute; docs/benchmarks.md). Its
+# farthest parameter lies 3.09 std out (k1; 18 free parameters on 20 profiles), so "within 10"
+# judges the run, not the tail of the std.
+expect_exit 0 "bench basin" "$LPCAL" bench --basin --starts 1 --rotation-spread 2 --translation-spread 3 \
+  --within 10 --scans "$WORK/scans.json" --config "$WORK/config.json" --truth "$WORK/truth.json"
+grep -q "basin: 1 of 1 starts reached the truth (every free parameter within 10 reported std)" "$WORK/out" ||
+  fail "bench --basin summary"
+grep -q "starts within +-2 deg / +-3 mm (hand-eye, plate)" "$WORK/out" || fail "bench --basin spreads"
+expect_exit 2 "basin without truth" "$LPCAL" bench --basin --scans "$WORK/scans.json" --config "$WORK/config.json"
+expect_msg "--basin needs --truth" "basin without truth"
+expect_exit 2 "basin bad pose" "$LPCAL" bench --basin --poses hand-eye,flange --scans "$WORK/scans.json" \
+  --config "$WORK/config.json" --truth "$WORK/truth.json"
+expect_msg '--poses: "flange" is not hand-eye or plate' "basin bad pose"
 expect_exit 2 "unknown solver" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" \
   --out "$WORK/r6.json" --solver newton
 expect_msg '--solver must be "lm" or "powell" (is "newton")' "unknown solver"

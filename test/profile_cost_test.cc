@@ -134,40 +134,59 @@ TEST(PointLossTest, HandComputed) {
   EXPECT_DOUBLE_EQ(d, 0.0);
   PointLoss::Squared().Apply(7.0, &r, &d);
   EXPECT_DOUBLE_EQ(r, 7.0);
+  // Cauchy c = 0.5 at e = -1.5: u = 9, rho = 0.25 ln 10 = 0.575646273, r = -sqrt(rho),
+  // dr/de = |e| / (c sqrt(ln 10) 10) = 1.5 / (0.5 * 1.517427129 * 10) = 0.197703069.
+  PointLoss::Cauchy(0.5).Apply(-1.5, &r, &d);
+  EXPECT_NEAR(r * r, 0.25 * std::log(10.0), 1e-15);
+  EXPECT_NEAR(r, -0.758713565, 1e-9);
+  EXPECT_NEAR(d, 0.197703069, 1e-9);
+  // Redescending: the influence r dr/de = e / (1 + u) is 0.15 at e = 1.5 against 0.5 under
+  // Huber 0.5 (r dr/de = c), and 0.025 at e = 10 (c^2 / e nearly) against 0.5.
+  PointLoss::Cauchy(0.5).Apply(10.0, &r, &d);
+  EXPECT_NEAR(r * d, 10.0 / 401.0, 1e-15);
+  // Near 0 it is the square: r = e (1 - u / 4 + ...), dr/de = 1 - 3 u / 4 + ...
+  PointLoss::Cauchy(0.5).Apply(1e-6, &r, &d);
+  EXPECT_NEAR(r, 1e-6, 1e-17);
+  EXPECT_NEAR(d, 1.0, 1e-11);
+  PointLoss::Cauchy(0.5).Apply(0.0, &r, &d);
+  EXPECT_EQ(r, 0.0);
+  EXPECT_EQ(d, 1.0);
 }
 
 // With a Huber loss the block's residuals are r(e_i) and the Jacobian is dr/de * de/dp,
 // point by point (not a loss on the block's norm): checked against the squared block and by
 // GradientChecker.
-TEST(ProfileCostTest, HuberPerPoint) {
+TEST(ProfileCostTest, HuberAndCauchyPerPoint) {
   Fixture f;
   const int n = static_cast<int>(f.u.size());
   const double c = 0.05;
-  ProfileCost plain(f.plate, f.pose, f.u.data(), f.v.data(), n, 0.3);
-  ProfileCost huber(f.plate, f.pose, f.u.data(), f.v.data(), n, 0.3, PointLoss::Huber(c));
-  const double* params[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
-                             f.params.data() + kPlateOffset};
-  std::vector<double> e(n), r(n), je(n * 6), jr(n * 6);
-  double* jac_e[3] = {nullptr, je.data(), nullptr};
-  double* jac_r[3] = {nullptr, jr.data(), nullptr};
-  ASSERT_TRUE(plain.Evaluate(params, e.data(), jac_e));
-  ASSERT_TRUE(huber.Evaluate(params, r.data(), jac_r));
-  int outside = 0;
-  for (int i = 0; i < n; ++i) {
-    double rr, d;
-    PointLoss::Huber(c).Apply(e[i], &rr, &d);
-    EXPECT_NEAR(r[i], rr, 1e-12);
-    for (int k = 0; k < 6; ++k) EXPECT_NEAR(jr[i * 6 + k], d * je[i * 6 + k], 1e-9);
-    outside += std::abs(e[i]) > c ? 1 : 0;
+  for (const PointLoss& loss : {PointLoss::Huber(c), PointLoss::Cauchy(c)}) {
+    ProfileCost plain(f.plate, f.pose, f.u.data(), f.v.data(), n, 0.3);
+    ProfileCost huber(f.plate, f.pose, f.u.data(), f.v.data(), n, 0.3, loss);
+    const double* params[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                               f.params.data() + kPlateOffset};
+    std::vector<double> e(n), r(n), je(n * 6), jr(n * 6);
+    double* jac_e[3] = {nullptr, je.data(), nullptr};
+    double* jac_r[3] = {nullptr, jr.data(), nullptr};
+    ASSERT_TRUE(plain.Evaluate(params, e.data(), jac_e));
+    ASSERT_TRUE(huber.Evaluate(params, r.data(), jac_r));
+    int outside = 0;
+    for (int i = 0; i < n; ++i) {
+      double rr, d;
+      loss.Apply(e[i], &rr, &d);
+      EXPECT_NEAR(r[i], rr, 1e-12);
+      for (int k = 0; k < 6; ++k) EXPECT_NEAR(jr[i * 6 + k], d * je[i * 6 + k], 1e-9);
+      outside += std::abs(e[i]) > c ? 1 : 0;
+    }
+    EXPECT_GT(outside, 5);
+    EXPECT_LT(outside, n);
+    ceres::NumericDiffOptions nd;
+    nd.ridders_relative_initial_step_size = 1e-6;  // see GradientChecker above
+    ceres::GradientChecker checker(&huber,
+                                   static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
   }
-  EXPECT_GT(outside, 5);
-  EXPECT_LT(outside, n);
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 1e-6;  // see GradientChecker above
-  ceres::GradientChecker checker(&huber, static_cast<std::vector<const ceres::Manifold*>*>(nullptr),
-                                 nd);
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(params, 1e-3, &results)) << results.error_log;
 }
 
 // The detection form against its per-point autodiff reference (values, Jacobians, and the
@@ -222,7 +241,8 @@ TEST(ProfileCostTest, DetectionFormGradientChecker) {
   height.DetectionScales(params, scales.data());
   ceres::NumericDiffOptions nd;
   nd.ridders_relative_initial_step_size = 1e-6;  // see GradientChecker above
-  for (const PointLoss& loss : {PointLoss::Squared(), PointLoss::Huber(0.05)}) {
+  for (const PointLoss& loss :
+       {PointLoss::Squared(), PointLoss::Huber(0.05), PointLoss::Cauchy(0.05)}) {
     ProfileCost cost(f.plate, f.pose, f.u.data(), f.v.data(), n, 1.0, loss, scales.data());
     ceres::GradientChecker checker(&cost,
                                    static_cast<std::vector<const ceres::Manifold*>*>(nullptr), nd);

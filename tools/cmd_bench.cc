@@ -11,6 +11,7 @@
 #include "io/config_io.h"
 #include "io/result_io.h"
 #include "io/scans_io.h"
+#include "solver/basin_benchmark.h"
 #include "solver/calibrate.h"
 #include "solver/method_benchmark.h"
 #include "tools/args.h"
@@ -52,6 +53,59 @@ int RunSingle(const ScanSet& scans, const CalibrationOptions& options, double re
   std::printf("DEV               %.5f mm, %s\n", r.dev_mm,
               r.converged ? "converged" : "NOT converged");
   return r.converged ? 0 : 1;
+}
+
+// --basin: seeded far starts around the truth (solver/basin_benchmark.h).
+int RunBasin(const ScanSet& scans, const CalibrationOptions& options, const ParamVector& truth,
+             const BasinOptions& basin) {
+  std::printf("%5s  %-20s %9s  %-8s %9s  %8s  %s\n", "start", "outcome", "DEV_mm", "farthest",
+              "std_off", "seconds", "kept");
+  const BasinReport report =
+      RunBasinBenchmark(scans, options, truth, basin, [](const BasinRun& r, int done, int total) {
+        std::printf("%5d  %-20s %9.5f  %-8s %9.2f  %8.1f  %s\n", r.index + 1, ToString(r.outcome),
+                    r.dev_mm, r.worst_param >= 0 ? ParamName(r.worst_param) : "-",
+                    r.worst_std_ratio, r.seconds, r.kept.c_str());
+        std::fflush(stdout);
+        std::fprintf(stderr, "[%d/%d] %s\n", done, total, ToString(r.outcome));
+      });
+  std::printf(
+      "basin: %d of %d starts reached the truth (every free parameter within %.3g reported std),"
+      " %d not converged, %d converged elsewhere; starts within +-%.3g deg / +-%.3g mm (%s%s%s),"
+      " seed %d\n",
+      report.reached, basin.starts, basin.max_std_ratio, report.not_converged,
+      report.converged_elsewhere, basin.rotation_spread_deg, basin.translation_spread_mm,
+      basin.hand_eye ? "hand-eye" : "", basin.hand_eye && basin.plate ? ", " : "",
+      basin.plate ? "plate" : "", basin.seed);
+  std::printf(
+      "per calibration (with its uncertainty): median %.1f s, range %.1f-%.1f s; %.0f s in all\n",
+      report.median_seconds, report.min_seconds, report.max_seconds, report.seconds_total);
+  // A run reported converged at a wrong place is the one outcome a user cannot see: exit 1.
+  return report.converged_elsewhere > 0 ? 1 : 0;
+}
+
+BasinOptions ParseBasin(const Args& args) {
+  BasinOptions b;
+  b.starts = args.GetInt("starts");
+  b.max_std_ratio = args.GetDouble("within");
+  b.seed = args.GetInt("seed");
+  if (args.Has("rotation-spread")) b.rotation_spread_deg = args.GetDouble("rotation-spread");
+  if (args.Has("translation-spread"))
+    b.translation_spread_mm = args.GetDouble("translation-spread");
+  b.hand_eye = b.plate = false;
+  std::stringstream ss(args.Get("poses"));
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "hand-eye") {
+      b.hand_eye = true;
+    } else if (item == "plate") {
+      b.plate = true;
+    } else {
+      throw UsageError("--poses: \"" + item + "\" is not hand-eye or plate");
+    }
+  }
+  const std::string error = b.Check();
+  if (!error.empty()) throw UsageError(error);
+  return b;
 }
 
 std::vector<ReductionOptions> ParseReductions(const std::string& list) {
@@ -120,7 +174,10 @@ int RunBench(int argc, char** argv) {
       "Figure 10 for both: for every reduction factor and repetition, both methods calibrate\n"
       "from the same randomized hand-eye start. Prints a table, writes the runs and summaries\n"
       "as JSON and a plot as SVG; one progress line per run on stderr. Figures are printed,\n"
-      "never asserted: machines are shared and noisy. --single times one calibration instead.",
+      "never asserted: machines are shared and noisy. --single times one calibration instead.\n"
+      "--basin (needs --truth) calibrates from --starts seeded starts around the truth, the\n"
+      "hand-eye and plate poses +-30 deg / +-50 mm off unless the spreads are given, and counts\n"
+      "those that reach it; exit 1 if one converged elsewhere.",
       {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
        {"config", "FILE", "configuration (lpcal-config/1)", ""},
        {"truth", "FILE", "true parameters (simulations): errors in the JSON", ""},
@@ -131,19 +188,31 @@ int RunBench(int argc, char** argv) {
        {"repetitions", "N", "randomized starts per factor", "8"},
        {"methods", "LIST", "lm, powell or both", "lm,powell"},
        {"seed", "N", "seed of the randomized starts", "1"},
-       {"rotation-spread", "DEG", "hand-eye rotations start within +-DEG", "5"},
-       {"translation-spread", "MM", "hand-eye translations start within +-MM", "7.5"},
+       {"rotation-spread", "DEG", "hand-eye rotations start within +-DEG (--basin: 30)", "5"},
+       {"translation-spread", "MM", "hand-eye translations start within +-MM (--basin: 50)", "7.5"},
        {"threads", "N", "threads (0: all cores)", "0"},
        {"quick", "", "smoke run: 16x8,32x16,64x32, 2 repetitions (about a minute)", ""},
        {"single", "", "time one calibration of the configuration (method, memory)", ""},
+       {"basin", "", "the basin of convergence: far starts around --truth", ""},
+       {"starts", "N", "--basin: starts", "20"},
+       {"within", "STD", "--basin: a start reached the truth with every parameter within STD std",
+        "3"},
+       {"poses", "LIST", "--basin: the poses to offset, hand-eye and/or plate", "hand-eye,plate"},
        {"no-dev-log", "", "--single: skip the exact DEV in the per-iteration log", ""}});
   if (!args.Parse(argc, argv)) return 0;
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = Clock::now();
   BenchmarkOptions bench;
   const bool single = args.Flag("single");
+  const bool basin = args.Flag("basin");
+  if (single && basin) throw UsageError("--single and --basin exclude each other");
+  BasinOptions basin_options;
+  if (basin) {
+    if (!args.Has("truth")) throw UsageError("--basin needs --truth (the simulation's truth.json)");
+    basin_options = ParseBasin(args);
+  }
   std::string out_path, plot_path;
-  if (!single) {
+  if (!single && !basin) {
     bench.reductions = ParseReductions(args.Get("reductions"));
     bench.repetitions = args.GetInt("repetitions");
     bench.methods = ParseMethods(args.Get("methods"));
@@ -173,6 +242,7 @@ int RunBench(int argc, char** argv) {
   const ScanSet& scans = in.scans;
   const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (single) return RunSingle(scans, options, read_s, PeakRssMiB());
+  if (basin) return RunBasin(scans, options, *in.Truth(), basin_options);
 
   std::fprintf(stderr, "%zu scans, %zu points; %zu factors x %d repetitions x %zu methods\n",
                scans.scans.size(), scans.NumPoints(), bench.reductions.size(), bench.repetitions,
