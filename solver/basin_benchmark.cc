@@ -63,6 +63,7 @@ BasinReport RunBasinBenchmark(const ScanSet& scans, const CalibrationOptions& co
   std::vector<double> seconds;
   for (int k = 0; k < options.starts; ++k) {
     CalibrationOptions o = config;
+    o.uncertainty.enabled = true;  // the verdict needs the reported std
     // The start: every number of the chosen poses drawn (free or not, so that run k's start
     // does not depend on which are free), applied to the free ones.
     for (int pose = 0; pose < 2; ++pose) {

@@ -5,7 +5,9 @@
 // s_i = rotation_spread_deg for the rotations and translation_spread_mm for the translations
 // (the intrinsics and every other parameter at the configuration's values), drawn in a fixed
 // order from a seeded 64-bit Mersenne twister (solver/uniform.h). Each is a whole Calibrate()
-// with the configuration's options (fallbacks, pitch search, uncertainty).
+// with the configuration's options (fallbacks, pitch search), its uncertainty always on. The
+// plate's exact twins (a half turn, and quarter turns where no scan sees an edge) fit alike;
+// the fit keeps the one nearest the start, the truth's own for rotation spreads below 45 deg.
 //
 // A run reached the truth when it converged and every free parameter lies within
 // max_std_ratio of its reported std from the truth,
