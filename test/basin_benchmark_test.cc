@@ -42,8 +42,8 @@ TEST(BasinBenchmarkTest, StartsWithinTheSpreadsAndRunsClassifiedByTheirStd) {
         EXPECT_EQ(r.start[i], o.values[i]) << ParamName(i);  // the intrinsics as configured
       }
     }
-    // At the right minimum with 0.1 px of noise the farthest of 18 parameters lies ~1-2 std
-    // out; a ratio of 1e-3 would mean the std is 1000x too large.
+    // At the right minimum the farthest free parameter lies a fraction of a std to ~3 std out
+    // (measured here: 0.23 std, RZ_BR); a ratio of 1e-3 would mean the std is 1000x too large.
     std::printf("start %d: %s %.2f std off\n", r.index + 1,
                 r.worst_param >= 0 ? ParamName(r.worst_param) : "-", r.worst_std_ratio);
     EXPECT_GT(r.worst_std_ratio, 1e-3);

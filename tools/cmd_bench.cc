@@ -55,6 +55,15 @@ int RunSingle(const ScanSet& scans, const CalibrationOptions& options, double re
   return r.converged ? 0 : 1;
 }
 
+// The items of a comma-separated flag value, in order.
+std::vector<std::string> CommaItems(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
 // --basin: seeded far starts around the truth (solver/basin_benchmark.h).
 int RunBasin(const ScanSet& scans, const CalibrationOptions& options, const ParamVector& truth,
              const BasinOptions& basin) {
@@ -92,9 +101,7 @@ BasinOptions ParseBasin(const Args& args) {
   if (args.Has("translation-spread"))
     b.translation_spread_mm = args.GetDouble("translation-spread");
   b.hand_eye = b.plate = false;
-  std::stringstream ss(args.Get("poses"));
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  for (const std::string& item : CommaItems(args.Get("poses"))) {
     if (item == "hand-eye") {
       b.hand_eye = true;
     } else if (item == "plate") {
@@ -110,18 +117,14 @@ BasinOptions ParseBasin(const Args& args) {
 
 std::vector<ReductionOptions> ParseReductions(const std::string& list) {
   std::vector<ReductionOptions> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(ParseReduction(item));
+  for (const std::string& item : CommaItems(list)) out.push_back(ParseReduction(item));
   if (out.empty()) throw UsageError("--reductions is empty");
   return out;
 }
 
 std::vector<SolverMethod> ParseMethods(const std::string& list) {
   std::vector<SolverMethod> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  for (const std::string& item : CommaItems(list)) {
     out.push_back(ParseChoice("--methods", item, SolverMethod::kLm));
   }
   if (out.empty()) throw UsageError("--methods is empty");

@@ -62,16 +62,16 @@ int RunSimulate(int argc, char** argv) {
     throw UsageError(std::string("--preset: ") + e.what());
   }
   o.seed = static_cast<uint64_t>(args.GetInt("seed"));
-  if (args.Has("plate-pose")) {
-    const std::vector<double> pose = ParseNumberList(args.Get("plate-pose"), "--plate-pose");
-    if (pose.size() != kPoseSize) throw UsageError("--plate-pose needs 6 numbers: x,y,z,rx,ry,rz");
-    for (int k = 0; k < kPoseSize; ++k) o.truth[kPlateOffset + k] = pose[k];
-  }
-  if (args.Has("hand-eye")) {
-    const std::vector<double> pose = ParseNumberList(args.Get("hand-eye"), "--hand-eye");
-    if (pose.size() != kPoseSize) throw UsageError("--hand-eye needs 6 numbers: x,y,z,rx,ry,rz");
-    for (int k = 0; k < kPoseSize; ++k) o.truth[kHandEyeOffset + k] = pose[k];
-  }
+  // A pose flag's six numbers into the truth at `offset`.
+  auto read_pose = [&](const std::string& flag, int offset) {
+    if (!args.Has(flag)) return;
+    const std::vector<double> pose = ParseNumberList(args.Get(flag), "--" + flag);
+    if (pose.size() != kPoseSize)
+      throw UsageError("--" + flag + " needs 6 numbers: x,y,z,rx,ry,rz");
+    for (int k = 0; k < kPoseSize; ++k) o.truth[offset + k] = pose[k];
+  };
+  read_pose("plate-pose", kPlateOffset);
+  read_pose("hand-eye", kHandEyeOffset);
   const double standoff_shift = args.GetDouble("standoff-shift");
   for (ScanPlanEntry& e : o.plan) e.standoff_mm += standoff_shift;
   o.profiles_per_scan = args.GetInt("profiles");
