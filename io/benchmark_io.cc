@@ -79,6 +79,7 @@ ojson BenchmarkReportToJson(const BenchmarkReport& report, const std::string& sc
                {"repetition", r.repetition},
                {"converged", r.converged},
                {"warnings", r.warnings},
+               {"kept_attempt", r.kept_attempt},
                {"seconds", r.seconds},
                {"seconds_solve", r.seconds_solve},
                {"evaluations", r.evaluations},

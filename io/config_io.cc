@@ -197,7 +197,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadList("blur_schedule_mm", &lm.blur_schedule_mm);
     s.ReadInteger("blur_profile_stride", &lm.blur_profile_stride);
     s.ReadBool("retry_with_hand_eye_rotation_held", &lm.retry_with_hand_eye_rotation_held);
-    s.ReadBool("fallback_to_auto_start", &lm.fallback_to_auto_start);
+    s.ReadBool("fallback_to_auto_start", &o->fallback_to_auto_start);
     s.ReadList("blend_schedule_mm", &lm.blend_schedule_mm);
     s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
     s.ReadInteger("min_stage_points", &lm.min_stage_points);
@@ -395,7 +395,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"blur_schedule_mm", o.lm.blur_schedule_mm},
                  {"blur_profile_stride", o.lm.blur_profile_stride},
                  {"retry_with_hand_eye_rotation_held", o.lm.retry_with_hand_eye_rotation_held},
-                 {"fallback_to_auto_start", o.lm.fallback_to_auto_start},
+                 {"fallback_to_auto_start", o.fallback_to_auto_start},
                  {"loss", ToString(o.lm.loss)},
                  {"final_stage_gated", o.lm.final_stage_gated},
                  {"final_stage_residual", ToString(o.lm.final_stage_residual)},

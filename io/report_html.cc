@@ -363,7 +363,9 @@ void Gum(std::ostringstream& h, const ResultRecord& r) {
     << g.scan << ", profile " << g.profile << ". u_U " << Num(g.u_u_px, "%.3f") << " px, u_V "
     << Num(g.u_v_px, "%.3f") << " px"
     << (g.u_v_from_data
-            ? " (from the data: the flat top, " + std::to_string(g.u_v_points) + " points)"
+            ? (g.u_v_points > 0 ? " (the detection noise measured on the flat top, " +
+                                      std::to_string(g.u_v_points) + " second differences)"
+                                : " (the detection part of the residuals)")
             : " (set)")
     << "; robot " << Num(g.u_robot_mm) << " mm, " << Num(g.u_robot_deg) << "&deg;, jitter "
     << Num(g.u_jitter_mm) << " mm; transformation from the " << ToString(g.covariance_estimate)

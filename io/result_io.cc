@@ -100,6 +100,9 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   j["residual_std_mm"] = std::sqrt(c.s2_mm2);
   j["detection_std_mm"] = std::sqrt(c.sigma2_mm2);
   j["detection_std_px"] = c.sigma_v_px;
+  // > 0: sigma_v measured from that many flat-top second differences (solver/detection_noise.h);
+  // 0: from the residuals' budget (solver/covariance.h).
+  j["detection_std_second_differences"] = c.sigma_v_triplets;
   j["parameters"] = names;
   j["undetermined"] = undetermined;  // they carry a null direction: no std
   j["std_independent"] = std_ind;
@@ -246,8 +249,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                      {"plate_candidates", a.plate_candidates},
                      {"in_plane_score", a.in_plane_score},
                      {"in_plane_score_next", a.in_plane_score_second},
-                     {"plate_exact_twins", a.plate_twins},
-                     {"seconds", a.seconds}};
+                     {"plate_exact_twins", a.plate_twins}};
   }
   j["solver"] = {{"method", ToString(r.method)},
                  {"start", start},
@@ -292,9 +294,13 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                            {"linear_solver_s", s.seconds_linear_solver},
                            {"minimizer_s", s.seconds_minimizer}});
   }
-  j["timing"] = {{"setup_s", r.seconds_setup}, {"stages", stage_times},
-                 {"solve_s", r.seconds_solve}, {"uncertainty_s", r.seconds_uncertainty},
-                 {"total_s", r.seconds_total}, {"iteration_end_s", per_iteration}};
+  j["timing"] = {{"setup_s", r.seconds_setup},
+                 {"auto_start_s", r.auto_start ? ojson(r.auto_start->seconds) : ojson(nullptr)},
+                 {"stages", stage_times},
+                 {"solve_s", r.seconds_solve},
+                 {"uncertainty_s", r.seconds_uncertainty},
+                 {"total_s", r.seconds_total},
+                 {"iteration_end_s", per_iteration}};
   return j;
 }
 

@@ -79,7 +79,7 @@ for name, flags in CELLS:
                for k in p if p[k].get("optimized") and p[k].get("std"))
     worst = max((abs(p[k]["value"] - truth[k]["value"]) / p[k]["std"], k)
                 for k in p if p[k].get("optimized") and p[k].get("std"))
-    seconds = r["solver"]["start"]["auto"]["seconds"]
+    seconds = r["timing"]["auto_start_s"]
     ok = code == 0 and given_code == 0 and same < 0.1 and worst[0] < 3.0
     failures += not ok
     print(f"{name}: found hand-eye {found[0][0]:.1f} deg {found[0][1]:.1f} mm, plate "

@@ -80,7 +80,7 @@ for row, p in paper4.items():
 for label, r in [("paper robot", rp), ("CNC", rc)]:
     if r:
         g = r["gum_budget"]
-        print("\n%s: DEV %s mm, skewness %s, kurtosis %s; u_V from the data %s px (%d points), u_U %s px"
+        print("\n%s: DEV %s mm, skewness %s, kurtosis %s; u_V from the data %s px (%d second differences), u_U %s px"
               % (label, num(r["dev_mm"]), num(r["deviations"]["skewness"], "%.3f"),
                  num(r["deviations"]["kurtosis"], "%.3f"), num(g["u_v_px"], "%.3f"), g["u_v_points"],
                  num(g["u_u_px"], "%.2f")))

@@ -7,7 +7,6 @@
 #include <complex>
 #include <numeric>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "ceres/ceres.h"
@@ -298,8 +297,7 @@ double RefineWithIntrinsics(const Observations& obs, const Sample& sample, const
   }
   ceres::Solver::Options options;
   options.max_num_iterations = 50;
-  options.num_threads =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.num_threads = ResolveThreads(threads);
   options.linear_solver_type = ceres::DENSE_QR;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);

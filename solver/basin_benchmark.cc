@@ -87,10 +87,7 @@ BasinReport RunBasinBenchmark(const ScanSet& scans, const CalibrationOptions& co
     run.converged = r.converged;
     run.dev_mm = r.dev_mm;
     run.seconds = r.seconds_total;
-    run.kept = "plan";
-    for (const AttemptRecord& a : r.attempts) {
-      if (a.kept) run.kept = a.plan;
-    }
+    run.kept = r.KeptAttempt();
     for (int i = 0; i < kNumParams; ++i) {
       if (!r.optimized[i]) continue;
       double d = r.values[i] - truth[i];

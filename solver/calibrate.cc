@@ -203,7 +203,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
       refusal = result.auto_start->Describe();
     } else {
       options.values = result.initial = result.values = result.auto_start->values;
-      options.lm.fallback_to_auto_start = false;  // it would find the same start again
+      options.fallback_to_auto_start = false;  // it would find the same start again
     }
   }
   if (refusal.empty()) refusal = RefusalOfStart(obs, options, &result.warnings);

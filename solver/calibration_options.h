@@ -78,13 +78,6 @@ struct LmOptions {
   // the truth. Not the first try: from Table A1 at 8 profiles per scan the held stage sent the
   // KUKA simulation of test/cli_test.sh to a wrong minimum that the plain plan avoids.
   bool retry_with_hand_eye_rotation_held = true;
-  // A fit that fails badly (not converged, more than 5 % gated out, or DEV above twice
-  // DEV_max: a DEV just above it is more often a poor cell's right fit) is run once more,
-  // before the retry above, from the automatic
-  // start (solver/auto_start.h) of the poses whose six parameters are free, and the best of
-  // all by the truncated score is kept (solver.attempts). The start a user gave may then be
-  // anywhere: it only chooses among the plate's exact twins.
-  bool fallback_to_auto_start = true;
   // The robust loss of the stages before the final one (solver/point_loss.h). Its scale c,
   // when the configured scale is <= 0, is automatic: the factor times the robust sigma
   // (1.4826 * median |e|) of the residuals at the start of each stage, but at least
@@ -211,6 +204,12 @@ struct CalibrationOptions {
   // (solver/auto_start.h) and `values` holds placeholders for them.
   StartSource hand_eye_start = StartSource::kGiven;
   StartSource plate_start = StartSource::kGiven;
+  // A fit that fails badly (solver/start_attempts.h: not converged, more than 5 % gated out,
+  // or DEV above twice DEV_max) is run once more, by either method, from the automatic start
+  // (solver/auto_start.h) of the poses whose six parameters are free, and the best by the
+  // truncated score is kept (solver.attempts). The start a user gave may then be anywhere: it
+  // only chooses among the plate's exact twins.
+  bool fallback_to_auto_start = true;
   ParamVector weight{};  // the paper's eq. 15 weights (used by Powell)
   ParamVector ri{};      // the paper's eq. 16 randomization intervals
   PlateGeometry plate;

@@ -106,7 +106,8 @@ struct CalibrationResult {
   StartSource hand_eye_start = StartSource::kGiven;
   StartSource plate_start = StartSource::kGiven;
   std::optional<AutoStartResult> auto_start;
-  bool auto_start_fallback = false;  // the search ran for a failed fit (lm.fallback_to_auto_start)
+  bool auto_start_fallback =
+      false;  // the search ran for a failed fit (fallback_to_auto_start, both methods)
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;  // LM: every pitch-shift search, in order
   std::vector<AttemptRecord> attempts;            // LM: both runs when a failed fit was retried
@@ -125,6 +126,14 @@ struct CalibrationResult {
   double seconds_solve = 0.0;
   double seconds_uncertainty = 0.0;
   double seconds_total = 0.0;
+
+  // The plan of the attempt kept ("plan" when only the plan ran; solver/start_attempts.h).
+  std::string KeptAttempt() const {
+    for (const AttemptRecord& a : attempts) {
+      if (a.kept) return a.plan;
+    }
+    return "plan";
+  }
 };
 
 using IterationCallbackFn = std::function<void(const IterationRecord&)>;

@@ -152,6 +152,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
     sums.sum_sq += s.sum_sq;
     sums.points += s.points;
   }
+  sums.noise = MeasureDetectionNoise(obs, values, plate, threads);
   return sums;
 }
 
@@ -246,8 +247,11 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
     weighted_dof = dof;
     Hs = H;
   }
+  const bool measured = sums.noise.triplets >= kMinNoiseTriplets && sums.noise.sigma_v > 0.0;
   const double sigma_v2 =
-      std::max(0.05 * c.s2_mm2 * dof, sums.sum_sq - robot_residual) / weighted_dof;
+      measured ? sums.noise.sigma_v * sums.noise.sigma_v
+               : std::max(0.05 * c.s2_mm2 * dof, sums.sum_sq - robot_residual) / weighted_dof;
+  if (measured) c.sigma_v_triplets = sums.noise.triplets;
   c.sigma_v_px = std::sqrt(sigma_v2);
   c.sigma2_mm2 = sigma_v2 * sum_s2 / static_cast<double>(sums.points);
   c.robot = sigma_v2 * H_pinv * Hs * H_pinv + H_pinv * B * H_pinv;

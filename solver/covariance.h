@@ -39,7 +39,12 @@
 // full density, detection noise only: p2's std then 1.38 x its Monte Carlo spread). sigma_v^2
 // (px^2) is the detection part of the residuals, from
 //   E[r^T r] = sigma_v^2 (sum s_i^2 - tr(H^+ H_s)) + tr(U J_eta^T J_eta) - tr(H^+ B)
-// (at least 5 % of s^2: see the code). With no scales (sum s_i^2 = 0: sums built by hand)
+// (at least 5 % of s^2: see the code) — unless sigma_v was measured apart, from the second
+// differences of the flat-top residuals along each profile (solver/detection_noise.h: blind
+// to the robot's error by construction), over at least kMinNoiseTriplets of them; that
+// measurement is then sigma_v, the one of the result (the GUM budget's u_V too). The budget
+// above depends on the stated u_robot and on how far the realized robot errors of 15 scans
+// fall from their expectation (~20 %). With no scales (sum s_i^2 = 0: sums built by hand)
 // H_s = H and sum s_i^2 = N, i.e. sigma^2 H^+.
 // This is what repeated calibrations under that robot show (tested against Monte Carlo);
 // C_ind is several times smaller when the robot's error dominates.
@@ -53,6 +58,7 @@
 #include "model/parameters.h"
 #include "model/plate.h"
 #include "solver/calibration_options.h"
+#include "solver/detection_noise.h"
 #include "solver/observations.h"
 #include "solver/profile_cost.h"
 
@@ -61,6 +67,10 @@ namespace lpcal {
 // A parameter whose component in a right singular vector reaches this carries that direction
 // (identifiability.h lists them; a null direction leaves their std undetermined).
 constexpr double kDirectionComponent = 0.1;
+
+// Second differences below this leave sigma_v to the residual budget: the median's relative
+// std is ~1.25 / sqrt(n), 4 % at 1000.
+constexpr size_t kMinNoiseTriplets = 1000;
 
 // The accumulated second moments, over all kNumParams columns (parameter units).
 struct InformationSums {
@@ -74,6 +84,7 @@ struct InformationSums {
   double trace_robot = 0;  // tr(U J_eta^T J_eta)
   double sum_sq = 0;       // sum r_i^2 (mm^2)
   size_t points = 0;       // N
+  DetectionNoise noise;    // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
 };
 
 struct CovarianceEstimate {
@@ -84,10 +95,11 @@ struct CovarianceEstimate {
   CovarianceType estimate = CovarianceType::kRobot;  // which one `std` is
   size_t points = 0;
   int rank = 0;
-  double s2_mm2 = 0.0;                         // residual variance s^2
-  double sigma2_mm2 = 0.0;                     // its detection part (robot model), mean over points
-  double sigma_v_px = 0.0;                     // the detection noise in v (robot model)
-  Eigen::VectorXd singular_values;             // of J_x (weighted), descending
+  double s2_mm2 = 0.0;              // residual variance s^2
+  double sigma2_mm2 = 0.0;          // its detection part (robot model), mean over points
+  double sigma_v_px = 0.0;          // the detection noise in v (robot model)
+  size_t sigma_v_triplets = 0;      // > 0: sigma_v measured from that many second differences
+  Eigen::VectorXd singular_values;  // of J_x (weighted), descending
   Eigen::VectorXd normalized_singular_values;  // of J_n (unit columns), descending
   Eigen::MatrixXd singular_vectors;            // columns: J_n's right singular vectors
   // Per free parameter: it carries a null direction, so the data do not determine it and

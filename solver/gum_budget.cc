@@ -7,54 +7,9 @@
 #include <utility>
 
 #include "model/transform_chain.h"
-#include "solver/deviation.h"
+#include "solver/detection_noise.h"
 
 namespace lpcal {
-
-namespace {
-
-constexpr size_t kMinFlatPoints = 1000;
-
-// u_V from the data: residuals in pixels of v on the flat top, from the columns within a
-// quarter of the width of the image centre (the central half), or from every column when
-// those hold fewer than kMinFlatPoints (the paper's plan has the central groove under the
-// image centre). One pass over the points.
-double DetectionVFromData(const Observations& obs, const ParamVector& values,
-                          const PlateGeometry& plate, int width, size_t* used) {
-  using J1 = ceres::Jet<double, 1>;
-  using J2 = ceres::Jet<double, 2>;
-  J1 intr[kNumIntrinsics], he[kPoseSize], pl[kPoseSize];
-  for (int i = 0; i < kNumIntrinsics; ++i) intr[i] = J1(values[kIntrinsicOffset + i]);
-  for (int i = 0; i < kPoseSize; ++i) {
-    he[i] = J1(values[kHandEyeOffset + i]);
-    pl[i] = J1(values[kPlateOffset + i]);
-  }
-  const double centre = 0.5 * (width - 1);
-  const double half_band = 0.25 * width;
-  std::vector<double> central, all;
-  for (const ProfileObservation& po : obs.profiles) {
-    for (uint32_t i = po.begin; i < po.end; ++i) {
-      J1 p[3];
-      PlatePointOf(obs.sensor_xz, intr, he, pl, po.base_from_flange, J1(obs.A(i)), J1(obs.v[i], 0),
-                   p);
-      if (!plate.Contains(p[0].a, p[1].a)) continue;
-      const J2 h = PlateHeight(plate, J2(p[0].a, 0), J2(p[1].a, 1), 0.0);
-      if (h.v[0] != 0.0 || h.v[1] != 0.0) continue;  // a groove's wall or floor
-      const J1 e = J1(h.a) - p[2];
-      if (!(std::abs(e.v[0]) > 0.0)) continue;
-      all.push_back(e.a / e.v[0]);
-      if (!obs.sensor_xz && std::abs(obs.A(i) - centre) <= half_band) {
-        central.push_back(all.back());
-      }
-    }
-  }
-  // sensor_xz: every flat-top point (the noise of z does not grow toward an image's edge).
-  std::vector<double>& px = central.size() >= kMinFlatPoints ? central : all;
-  *used = px.size();
-  return RobustSigma(std::move(px));
-}
-
-}  // namespace
 
 GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const ParamVector& values,
                            const CovarianceEstimate& covariance, const CalibrationOptions& options,
@@ -117,9 +72,15 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
   g.u_u_px = xz ? 0.0 : uo.u_u_px;
   if (uo.u_v_px >= 0.0) {
     g.u_v_px = uo.u_v_px;
+  } else if (covariance.computed) {  // the result's one sigma_v (solver/covariance.h)
+    g.u_v_from_data = true;
+    g.u_v_px = covariance.sigma_v_px;
+    g.u_v_points = covariance.sigma_v_triplets;
   } else {
     g.u_v_from_data = true;
-    g.u_v_px = DetectionVFromData(obs, values, options.plate, scans.width, &g.u_v_points);
+    const DetectionNoise n = MeasureDetectionNoise(obs, values, options.plate, options.lm.threads);
+    g.u_v_px = n.sigma_v;
+    g.u_v_points = n.triplets;
   }
   g.u_robot_mm = uo.u_robot_mm;
   g.u_robot_deg = uo.u_robot_deg;

@@ -1,26 +1,38 @@
-// The GUM uncertainty budget of a measured point (the paper's eqs. 18-22, Tables A2 and 4).
+// The GUM uncertainty budget of a measured point (the paper's section 5.4: eqs. 18-22,
+// Tables A2 and 4), with lpcal's departures from it stated.
 //
 // A point P_R = (X_R, Y_R, Z_R) measured at pixel (u, v) from robot pose T_BF is
 //   P_R = f(u, v, p, T_BF)    (model/transform_chain.h: PlatePointFromPixel)
-// and its standard uncertainty per axis i combines, as independent contributions (eq. 18):
-//   detection       u_det,i^2 = (dP_i/du u_U)^2 + (dP_i/dv u_V)^2                      (eq. 19)
-//   robot           u_rob,i^2 = u_t^2 + u_r^2 (|l|^2 - l_i^2) + u_j^2,   l = the lever from the
-//                   sensor's origin to the point in {R} (a rotation about that origin moves the
-//                   point by omega x l; translations move it by t)                  (eq. 20)
+// and its standard uncertainty per axis i combines three independent contributions:
 //   transformation  u_tp,i^2 = c_i C c_i^T, c_i = dP_i/dp over the free parameters (the
-//                   sensitivity coefficients, Table A2), C their covariance          (eq. 21)
-//   combined        u_c,i = sqrt(u_det,i^2 + u_rob,i^2 + u_tp,i^2); Euclidean: the root of the
-//                   sum over the axes (Table 4's figures are Euclidean: e.g. the robot's
-//                   0.173 mm = sqrt(3) x 0.1 mm)                                     (eq. 22)
-// All derivatives by autodiff (one Jet over the 24 parameters and u, v).
+//                   sensitivity coefficients, Table A2), C their covariance         (eq. 18)
+//   robot           u_rob,i^2 = u_t^2 + u_r^2 (|l|^2 - l_i^2) + u_j^2,   l = the lever from the
+//                   sensor's origin to the point in {R} (a rotation omega about that origin
+//                   moves the point by omega x l, whose i-th component has variance
+//                   u_r^2 (|l|^2 - l_i^2) for omega ~ u_r per axis; a translation by t)
+//   detection       u_det,i^2 = (dP_i/du u_U)^2 + (dP_i/dv u_V)^2
+//   per axis        u_c,i = sqrt(u_tp,i^2 + u_rob,i^2 + u_det,i^2)              (eqs. 19-21)
+//   Euclidean       u_c = sqrt(u_c,X^2 + u_c,Y^2 + u_c,Z^2), and so for each contribution
+//                   (Table 4's rows: e.g. the robot's 0.173 mm = sqrt(3) x 0.1 mm)    (eq. 22)
+// All derivatives by autodiff (one Jet over the 26 parameters and u, v).
+//
+// Departures from the paper, each because the paper's form is a special case of it:
+//  - Detection on every axis: eqs. 19-21 put u_U on Y_R only and u_V on Z_R only (the
+//    sensor roughly aligned with {R}); here each axis gets both through its own dP_i/du and
+//    dP_i/dv, so a tilted sensor is counted right. The sensitivities are to the pixel (u, v)
+//    itself, where the paper writes dY_R/dc_U and dZ_R/dc_V (the same up to sign for a shift).
+//  - The robot's rotation and jitter: the paper's u_robot is a translation per axis (u_t);
+//    u_r (the rotation's lever) and u_j (a per-profile jitter) are lpcal's, 0 gives the paper's.
+//  - u_V from detection alone: the paper took it from the data; here it is the result's one
+//    sigma_v (solver/covariance.h): measured from the second differences of the flat-top
+//    residuals (solver/detection_noise.h), which the robot's per-scan rigid error does not
+//    reach. The residuals' own spread on the flat top would count the robot twice (measured:
+//    0.178 px on a paper-robot simulation with 0.1 px detection noise), once here and once
+//    in u_rob. Or set (uncertainty.u_v_px >= 0).
 //
 // The reference point: the image centre ((W-1)/2, (H-1)/2) seen from the middle profile of
 // scan `scan`, by default (-1) of the scan whose image centre lies nearest the plate's top
-// (|Z_R| least: the mid-range stand-off). u_V from the data (section 5.4), unless given: the
-// robust spread (1.4826 x median |.|) of e / (de/dv) over the points on the plate's flat top
-// within the central half of the image columns (every column if that holds fewer than 1000
-// such points: the paper's plan has the central groove under the image centre), at the
-// solution (e the exact-plate deviation, de/dv its sensitivity to v: a residual in pixels).
+// (|Z_R| least: the mid-range stand-off).
 #ifndef LPCAL_SOLVER_GUM_BUDGET_H_
 #define LPCAL_SOLVER_GUM_BUDGET_H_
 

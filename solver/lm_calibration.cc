@@ -7,12 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
-#include "solver/auto_start.h"
 #include "solver/deviation.h"
 #include "solver/pitch_shift.h"
 #include "solver/profile_cost.h"
+#include "solver/start_attempts.h"
 
 namespace lpcal {
 
@@ -338,116 +337,22 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
   return outcome;
 }
 
-// A fit to try again: usable and not interrupted, but not converged, DEV above dev_max, or
-// more than 5 % of the points gated out (the warning's threshold, calibrate.cc).
-bool Failed(const MethodOutcome& o, const CalibrationOptions& options) {
-  if (!o.usable || o.cancelled) return false;
-  if (!o.converged || !o.dev) return true;
-  const size_t n = o.dev->accepted + o.dev->rejected;
-  return !(o.dev->dev_mm <= options.dev_max_mm) ||
-         (n > 0 && static_cast<double>(o.dev->rejected) > 0.05 * static_cast<double>(n));
-}
-
-// A fit for the automatic start's last try: not converged, more than 5 % gated out, or DEV
-// above twice DEV_max. Not a DEV a little above DEV_max: that is the service warning of a
-// right fit on a poor cell more often than a wrong minimum, which gates points out.
-bool FailedBadly(const MethodOutcome& o, const CalibrationOptions& options) {
-  if (!Failed(o, options)) return false;
-  if (!o.converged || !o.dev) return true;
-  const size_t n = o.dev->accepted + o.dev->rejected;
-  return !(o.dev->dev_mm <= 2.0 * options.dev_max_mm) ||
-         (n > 0 && static_cast<double>(o.dev->rejected) > 0.05 * static_cast<double>(n));
-}
-
 }  // namespace
 
 MethodOutcome RunLm(const Observations& obs, const CalibrationOptions& options,
                     const MethodContext& context) {
-  const int threads = options.lm.threads > 0
-                          ? options.lm.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  PitchShiftOptions po;
-  po.cap_mm = options.gate.max_dz_mm;
-  auto attempt_of = [&](const MethodOutcome& o, const char* plan) {
-    AttemptRecord a;
-    a.plan = plan;
-    a.converged = o.converged;
-    a.dev_mm = o.dev ? o.dev->dev_mm : std::nan("");
-    a.score = SearchPitchShifts(obs, o.values, options.plate, po, threads).score_current;
-    return a;
+  const int threads = ResolveThreads(options.lm.threads);
+  auto search = [&](const CalibrationOptions& from) {
+    return RunPlan(obs, from, context, PlanLmStages(obs, from), threads);
   };
-  // The plate's twin nearest the start (only the plate moves; its score is the fit's own).
-  auto nearest_twin = [&](MethodOutcome* o) {
-    const bool rotation_free =
-        options.optimize[kRXBR] && options.optimize[kRYBR] && options.optimize[kRZBR];
-    if (!rotation_free || !o->usable || o->cancelled) return;
-    const PlateTwin twin =
-        NearestPlateTwin(obs, o->values, options.values, options.plate, po, threads);
-    o->plate_quarter_turns = twin.quarter_turns;
-    o->plate_exact_twins = twin.exact_twins;
-    o->plate_twin_distance_deg = twin.distance_deg;
-    if (twin.quarter_turns != 0) o->values = TurnPlateQuarters(o->values, twin.quarter_turns);
-  };
-  MethodOutcome first = RunPlan(obs, options, context, PlanLmStages(obs, options), threads);
-  if (!Failed(first, options)) {
-    nearest_twin(&first);
-    return first;
-  }
-  // The attempts so far and the index of the best by the truncated score (robust to
-  // outliers, counts points off the plate); a tie keeps the earlier.
-  std::vector<MethodOutcome> runs;
-  std::vector<AttemptRecord> attempts;
-  size_t best = 0;
-  auto add = [&](MethodOutcome o, const char* plan) {
-    attempts.push_back(attempt_of(o, plan));
-    const size_t k = runs.size();
-    runs.push_back(std::move(o));
-    if (k > 0 && runs[k].usable && !runs[k].cancelled &&
-        attempts[k].score < attempts[best].score - po.min_gain) {
-      best = k;
-    }
-  };
-  add(std::move(first), "plan");
-  // First the automatic start for the poses whose six parameters are free (it does not depend
-  // on how far off the given start is), then the plan with the hand-eye rotation held first
-  // if the best still fails.
-  auto all_free = [&](int offset) {
-    for (int i = offset; i < offset + kPoseSize; ++i) {
-      if (!options.optimize[i]) return false;
-    }
-    return true;
-  };
-  const bool auto_hand_eye = all_free(kHandEyeOffset), auto_plate = all_free(kPlateOffset);
-  std::optional<AutoStartResult> auto_start;
-  if (options.lm.fallback_to_auto_start && (auto_hand_eye || auto_plate) &&
-      FailedBadly(runs[0], options) && !runs[0].cancelled) {
-    auto_start = FindAutoStart(obs, options.values, options.optimize, options.plate, auto_hand_eye,
-                               auto_plate, threads);
-    if (auto_start->failure.empty()) {
-      CalibrationOptions from_auto = options;
-      from_auto.values = auto_start->values;
-      add(RunPlan(obs, from_auto, context, PlanLmStages(obs, from_auto), threads),
-          "automatic start");
-    }
-  }
+  OwnRetry retry;
   const std::vector<LmStage> held = PlanLmStages(obs, options, true);
-  if (options.lm.retry_with_hand_eye_rotation_held && Failed(runs[best], options) &&
-      !runs[best].cancelled && !held.empty() && held.front().hold_hand_eye_rotation) {
-    add(RunPlan(obs, options, context, held, threads), "hand-eye rotation held first");
+  if (options.lm.retry_with_hand_eye_rotation_held && !held.empty() &&
+      held.front().hold_hand_eye_rotation) {
+    retry.plan = "hand-eye rotation held first";
+    retry.run = [&] { return RunPlan(obs, options, context, held, threads); };
   }
-  attempts[best].kept = true;
-  MethodOutcome kept = std::move(runs[best]);
-  for (size_t k = 0; k < runs.size(); ++k) {
-    if (k == best) continue;
-    kept.iterations += runs[k].iterations;
-    kept.evaluations += runs[k].evaluations;
-    kept.jacobian_evaluations += runs[k].jacobian_evaluations;
-    if (runs[k].cancelled) kept.cancelled = true;
-  }
-  if (attempts.size() > 1) kept.attempts = std::move(attempts);
-  kept.auto_start = std::move(auto_start);
-  nearest_twin(&kept);
-  return kept;
+  return RunStartAttempts(obs, options, search, retry, threads);
 }
 
 }  // namespace lpcal

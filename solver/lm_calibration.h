@@ -17,9 +17,9 @@
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
 // or fewer than min_stage_points points. After every blend stage the plate's whole-pitch
 // shifts are searched (solver/pitch_shift.h). A failed fit runs again from the automatic
-// start (solver/auto_start.h; lm.fallback_to_auto_start), then, if the best still fails, from
-// the same start with the rotation held first (lm.retry_with_hand_eye_rotation_held); the best
-// by the truncated score is kept. Fixed
+// start, then, if the best still fails, from the same start with the rotation held first
+// (lm.retry_with_hand_eye_rotation_held); the best by the truncated score is kept
+// (solver/start_attempts.h, shared with Powell). Fixed
 // parameters are held by ceres::SubsetManifold (a whole block: constant). The Huber scale is set at
 // each stage's start (calibration_options.h).
 #ifndef LPCAL_SOLVER_LM_CALIBRATION_H_

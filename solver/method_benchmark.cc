@@ -122,6 +122,7 @@ BenchmarkReport RunMethodBenchmark(const ScanSet& scans, const CalibrationOption
         run.values = r.values;
         run.converged = r.converged;
         run.warnings = r.warnings;
+        run.kept_attempt = r.KeptAttempt();
         run.seconds = r.seconds_total;
         run.seconds_solve = r.seconds_solve;
         run.evaluations = r.evaluations;

@@ -44,7 +44,8 @@ struct BenchmarkRun {
   ParamVector values{};
   bool converged = false;
   std::vector<std::string> warnings;
-  double seconds = 0.0;  // Calibrate(): setup and solve
+  std::string kept_attempt;  // "plan", or the next try kept (solver/start_attempts.h)
+  double seconds = 0.0;      // Calibrate(): setup and solve
   double seconds_solve = 0.0;
   long evaluations = 0;
   long jacobian_evaluations = 0;

@@ -49,10 +49,15 @@ Observations BuildObservations(const ScanSet& scans, const ClipOptions& clip,
   return obs;
 }
 
+int ResolveThreads(int threads) {
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn) {
   constexpr size_t kChunk = 64;
   const size_t chunks = (n + kChunk - 1) / kChunk;
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = ResolveThreads(threads);
   threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(1, chunks)));
   std::atomic<size_t> next{0};
   auto worker = [&]() {

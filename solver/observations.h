@@ -37,6 +37,9 @@ struct Observations {
 Observations BuildObservations(const ScanSet& scans, const ClipOptions& clip,
                                const ReductionOptions& reduction);
 
+// `threads`, or all cores when it is <= 0 (at least 1).
+int ResolveThreads(int threads);
+
 // Runs fn(begin, end) over [0, n) in fixed chunks on `threads` threads (0: all cores).
 // The chunking does not depend on the thread count, so per-chunk results are deterministic.
 void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn);

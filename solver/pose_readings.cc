@@ -69,7 +69,7 @@ PoseConventionVerdict JudgePoseReadings(const ScanSet& scans,
   // One plan per reading: the retry (lm_calibration.h) would double the time of every wrong
   // reading, and the verdict's margins were measured without it.
   quick.lm.retry_with_hand_eye_rotation_held = false;
-  quick.lm.fallback_to_auto_start = false;
+  quick.fallback_to_auto_start = false;
 
   PoseConventionVerdict verdict;
   verdict.stated = QuickFit(scans, {scans.pose_convention}, quick);

@@ -12,6 +12,7 @@
 
 #include "solver/deviation.h"
 #include "solver/powell.h"
+#include "solver/start_attempts.h"
 #include "solver/uniform.h"
 
 namespace lpcal {
@@ -47,16 +48,14 @@ class WeightedParameters {
   const std::vector<int> free_;
 };
 
-}  // namespace
-
-MethodOutcome RunPowell(const Observations& obs, const CalibrationOptions& given,
-                        const MethodContext& context) {
+// The paper's search (and the coarse start) from given.values: the header's description.
+MethodOutcome PowellSearch(const Observations& obs, const CalibrationOptions& given,
+                           const MethodContext& context, int threads) {
   auto elapsed = [&context] { return context.Seconds(); };
   MethodOutcome outcome;
   CalibrationOptions options = given;  // the merit's own maxDZ
   options.gate.max_dz_mm = given.powell.max_dz_mm;
   const PowellCalibrationOptions& po = options.powell;
-  const int threads = options.lm.threads;
   long evaluations = 0;  // of the merit, over all local minimizations
 
   std::vector<int> free, free_poses;
@@ -235,7 +234,19 @@ MethodOutcome RunPowell(const Observations& obs, const CalibrationOptions& given
   outcome.jacobian_evaluations = 0;
   outcome.converged = stop_rule_met;
   outcome.values = best;
+  outcome.dev = ExactDev(obs, best, given);  // the configuration's gate, as reported
   return outcome;
+}
+
+}  // namespace
+
+MethodOutcome RunPowell(const Observations& obs, const CalibrationOptions& options,
+                        const MethodContext& context) {
+  const int threads = ResolveThreads(options.lm.threads);
+  auto search = [&](const CalibrationOptions& from) {
+    return PowellSearch(obs, from, context, threads);
+  };
+  return RunStartAttempts(obs, options, search, OwnRetry{}, threads);
 }
 
 }  // namespace lpcal

@@ -37,6 +37,18 @@
 // minimizations in all; the result is then not converged and carries the service warning.
 // Without any RI > 0 among the free parameters there is nothing to restart: the first local
 // minimum decides.
+//
+// A failed search's next try (lpcal's, as for LM: solver/start_attempts.h): when the search
+// fails badly (the stop rule not met, more than 5 % gated out or DEV above twice DEV_max) it
+// runs once more from the automatic start (solver/auto_start.h) and the better by the
+// truncated score is kept. Why: the restarts of eq. 16 move only the parameters with RI > 0
+// (Table A1: none of the plate's), so a search that has carried the plate a pitch over can
+// never bring it back. Measured on a second simulation of the paper's cell (seed 2, full
+// density, 16x8; docs/benchmarks.md "Powell on a second simulation"): from a hand-eye start
+// 4.8 deg / 5.6 deg off and a plate start 12 mm / 3 deg off, the coarse start followed a
+// valley to RY_SZ 20 deg off, the exact-plate search then put the plate three pitches over
+// (DEV 0.553 mm after 100 local minimizations) and the paper's search alone, without the
+// coarse start, ended at DEV 1.46 mm; from the automatic start the search converged.
 #ifndef LPCAL_SOLVER_POWELL_CALIBRATION_H_
 #define LPCAL_SOLVER_POWELL_CALIBRATION_H_
 

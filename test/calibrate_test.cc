@@ -150,6 +150,13 @@ TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
   // a wrong minimum (a groove pitch, 25 mm; tens of degrees).
   EXPECT_LT(MaxAbs(c.values, PaperTruth(), {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}), 2.0);
   EXPECT_LT(MaxAbs(c.values, PaperTruth(), {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.5);
+  // One sigma_v per result, measured apart from the robot's error (solver/detection_noise.h):
+  // the simulator's 0.1 px within 5 % (detection_noise_test: ~1 % sampling error at 12
+  // profiles, less here), and the GUM's u_V is that very number.
+  EXPECT_GE(c.covariance.sigma_v_triplets, kMinNoiseTriplets);
+  EXPECT_NEAR(c.covariance.sigma_v_px, 0.1, 0.005);
+  EXPECT_TRUE(c.gum.u_v_from_data);
+  EXPECT_EQ(c.gum.u_v_px, c.covariance.sigma_v_px);
 }
 
 // Every parameter free: ends without a crash, converged or with a clear warning.
@@ -163,7 +170,7 @@ TEST(CalibrateTest, EverythingFreeEndsCleanly) {
   // the fallback (FarOffStartEndsAtTheTruthFromTheAutomaticStart tests them), which would
   // triple its time.
   o.lm.retry_with_hand_eye_rotation_held = false;
-  o.lm.fallback_to_auto_start = false;
+  o.fallback_to_auto_start = false;
   o.lm.dev_every_iteration = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   // The two exactly unobservable directions are named up front.
@@ -299,7 +306,7 @@ TEST(CalibrateTest, FarOffStartEndsAtTheTruthFromTheAutomaticStart) {
 TEST(CalibrateTest, WithoutTheAutomaticStartAFarOffStartEndsNotConverged) {
   const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
   CalibrationOptions o = FarOffStart();
-  o.lm.fallback_to_auto_start = false;
+  o.fallback_to_auto_start = false;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(HasWarning(r, "above DEV_max") || HasWarning(r, "no point lands on the plate"))

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -178,7 +179,10 @@ PowellVsLm CalibrateBoth(int seed, bool with_lm, const ReductionOptions& reducti
   o.lm.dev_every_iteration = false;
   o.powell.seed = seed;
   o.powell.max_iterations = max_iterations;
-  if (max_iterations < 10) o.powell.search.max_sweeps = 30;  // a short run: reproducibility only
+  if (max_iterations < 10) {  // a short run: reproducibility only, no second try
+    o.powell.search.max_sweeps = 30;
+    o.fallback_to_auto_start = false;
+  }
   PowellVsLm out;
   if (with_lm) out.lm = Calibrate(sim.scans, o);
   o.method = SolverMethod::kPowell;
@@ -197,6 +201,28 @@ TEST(PowellCalibrationTest, ReachesTheDevOfLevenbergMarquardt) {
   EXPECT_LT(r.lm.dev_mm, r.powell.dev_mm * 1.001);
   EXPECT_GT(r.powell.evaluations, 1000);  // a derivative-free search: thousands of DEVs
   EXPECT_GE(r.powell.stages.size(), 2u);  // the first local minimum and at least one restart
+  // The stop rule (powell_calibration.h): the search ended at the first restart that did not
+  // lower the best DEV by 0.02 % of it (a worse minimum lowers it by nothing); every restart
+  // before it lowered it by more (DEV is below DEV_max here from the first local minimum on,
+  // so nothing else keeps the search going).
+  const double tolerance = CalibrationOptions().powell.dev_tolerance;
+  double best = HUGE_VAL;
+  int restarts = 0;
+  for (size_t k = 0; k < r.powell.stages.size(); ++k) {
+    const StageRecord& s = r.powell.stages[k];
+    if (s.blur_mm > 0.0) continue;  // the coarse start
+    if (std::isfinite(best)) {
+      ++restarts;
+      const double decrease = std::max(0.0, best - s.dev_mm) / best;
+      if (k + 1 == r.powell.stages.size()) {
+        EXPECT_LT(decrease, tolerance) << "stage " << k;
+      } else {
+        EXPECT_GE(decrease, tolerance) << "stage " << k;
+      }
+    }
+    best = std::min(best, s.dev_mm);
+  }
+  EXPECT_GE(restarts, 1);
 }
 
 TEST(PowellCalibrationTest, RestartsAreReproducibleWithTheSeed) {
@@ -209,6 +235,41 @@ TEST(PowellCalibrationTest, RestartsAreReproducibleWithTheSeed) {
   }
   for (int i = 0; i < kNumParams; ++i) EXPECT_EQ(a.powell.values[i], b.powell.values[i]) << i;
   EXPECT_EQ(a.powell.evaluations, b.powell.evaluations);
+}
+
+// The restarts of eq. 16 never move the plate (Table A1: RI 0) and a hand-eye turned 90 deg
+// about Z is beyond them: the search from the given start fails, the one from the automatic
+// start that follows (solver/start_attempts.h, as for LM) reaches the truth and is kept.
+TEST(PowellCalibrationTest, AFarOffStartEndsAtTheTruthFromTheAutomaticStart) {
+  const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 12));
+  CalibrationOptions o;
+  HoldFixedAtTruth(PaperTruth(), &o);
+  o.values[kRZSZ] += 90.0;
+  o.method = SolverMethod::kPowell;
+  o.reduction = {16, 1};  // 7 k points: a merit evaluation in a fraction of a ms
+  // The failing search gives up sooner than the default 100; from the automatic start the
+  // stop rule was met at the 3rd restart.
+  o.powell.max_iterations = 5;
+  const CalibrationResult r = Calibrate(sim.scans, o);
+  EXPECT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].plan, "plan");
+  EXPECT_FALSE(r.attempts[0].converged);
+  EXPECT_EQ(r.attempts[1].plan, "automatic start");
+  EXPECT_TRUE(r.attempts[1].kept);
+  ASSERT_TRUE(r.auto_start.has_value());
+  EXPECT_TRUE(r.auto_start_fallback);
+  // At the truth, not in a wrong minimum (a groove pitch is 25 mm, the start 90 deg off):
+  // the tolerances of calibrate_test's LM case.
+  double translation = 0.0, rotation = 0.0;
+  for (int i : {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}) {
+    translation = std::max(translation, std::abs(r.values[i] - PaperTruth()[i]));
+  }
+  for (int i : {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}) {
+    rotation = std::max(rotation, std::abs(r.values[i] - PaperTruth()[i]));
+  }
+  EXPECT_LT(translation, 2.0);
+  EXPECT_LT(rotation, 0.5);
 }
 
 }  // namespace

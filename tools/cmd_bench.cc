@@ -254,10 +254,10 @@ int RunBench(int argc, char** argv) {
       scans, options, in.Truth(), bench, [](const BenchmarkRun& r, int done, int total) {
         std::fprintf(stderr,
                      "[%d/%d] %dx%d %-6s start %d: %.3f s, %ld evaluations, DEV %.5f mm (all "
-                     "points %.5f mm), %s\n",
+                     "points %.5f mm), %s (kept: %s)\n",
                      done, total, r.reduction.dN, r.reduction.dM, ToString(r.method),
                      r.repetition + 1, r.seconds, r.evaluations, r.dev_mm, r.dev_full_mm,
-                     r.converged ? "converged" : "NOT converged");
+                     r.converged ? "converged" : "NOT converged", r.kept_attempt.c_str());
       });
   PrintTable(report);
   WriteBenchmarkFiles(report, in.scans_path, in.config_path, CommandLine("bench", argc, argv),
