@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -24,6 +25,11 @@ bool IsRotation(int i) {
 }
 
 }  // namespace
+
+int BasinReport::Count(BasinOutcome outcome) const {
+  return static_cast<int>(std::count_if(runs.begin(), runs.end(),
+                                        [&](const BasinRun& r) { return r.outcome == outcome; }));
+}
 
 const char* ToString(BasinOutcome value) {
   switch (value) {
@@ -68,15 +74,13 @@ BasinReport RunBasinBenchmark(const ScanSet& scans, const CalibrationOptions& co
     // does not depend on which are free), applied to the free ones.
     for (int pose = 0; pose < 2; ++pose) {
       const int first = pose == 0 ? kHandEyeOffset : kPlateOffset;
-      const bool offset = pose == 0 ? options.hand_eye : options.plate;
-      if (!offset) continue;
+      if (!(pose == 0 ? options.hand_eye : options.plate)) continue;
       if (pose == 0) o.hand_eye_start = StartSource::kGiven;
       if (pose == 1) o.plate_start = StartSource::kGiven;
-      for (int i = first; i < first + kPoseSize; ++i) {
-        const double spread =
-            IsRotation(i) ? options.rotation_spread_deg : options.translation_spread_mm;
-        const double u = 2.0 * Uniform01(&rng) - 1.0;
-        if (config.optimize[i]) o.values[i] = truth[i] + spread * u;
+      const std::array<double, kPoseSize> offset =
+          PoseOffset(options.translation_spread_mm, options.rotation_spread_deg, &rng);
+      for (int k = 0; k < kPoseSize; ++k) {
+        if (config.optimize[first + k]) o.values[first + k] = truth[first + k] + offset[k];
       }
     }
     const CalibrationResult r = Calibrate(scans, o);
@@ -104,17 +108,6 @@ BasinReport RunBasinBenchmark(const ScanSet& scans, const CalibrationOptions& co
     run.outcome = !r.converged ? BasinOutcome::kNotConverged
                   : at_truth   ? BasinOutcome::kReached
                                : BasinOutcome::kConvergedElsewhere;
-    switch (run.outcome) {
-      case BasinOutcome::kReached:
-        ++report.reached;
-        break;
-      case BasinOutcome::kNotConverged:
-        ++report.not_converged;
-        break;
-      case BasinOutcome::kConvergedElsewhere:
-        ++report.converged_elsewhere;
-        break;
-    }
     seconds.push_back(run.seconds);
     report.runs.push_back(run);
     if (progress) progress(report.runs.back(), k + 1, options.starts);

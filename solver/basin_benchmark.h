@@ -60,9 +60,7 @@ struct BasinRun {
 struct BasinReport {
   BasinOptions options;
   std::vector<BasinRun> runs;
-  int reached = 0;
-  int not_converged = 0;
-  int converged_elsewhere = 0;
+  int Count(BasinOutcome outcome) const;  // runs with that outcome
   double median_seconds = 0.0;
   double min_seconds = 0.0;
   double max_seconds = 0.0;

@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -92,11 +93,10 @@ BenchmarkReport RunMethodBenchmark(const ScanSet& scans, const CalibrationOption
   std::vector<ParamVector> starts;
   for (int k = 0; k < options.repetitions; ++k) {
     ParamVector start = config.values;
-    for (int i = kHandEyeOffset; i < kHandEyeOffset + kPoseSize; ++i) {
-      const double spread =
-          i < kHandEyeOffset + 3 ? options.translation_spread_mm : options.rotation_spread_deg;
-      const double offset = spread * (2.0 * Uniform01(&rng) - 1.0);
-      if (config.optimize[i]) start[i] += offset;
+    const std::array<double, kPoseSize> offset =
+        PoseOffset(options.translation_spread_mm, options.rotation_spread_deg, &rng);
+    for (int k = 0; k < kPoseSize; ++k) {
+      if (config.optimize[kHandEyeOffset + k]) start[kHandEyeOffset + k] += offset[k];
     }
     starts.push_back(start);
   }

@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -29,11 +30,11 @@ namespace {
 ParamVector HandEyeOffset(const MonteCarloOptions& o, int r) {
   std::seed_seq seq{static_cast<uint64_t>(o.simulation.seed), static_cast<uint64_t>(r)};
   std::mt19937_64 rng(seq);
+  const std::array<double, kPoseSize> offset =
+      PoseOffset(o.translation_spread_mm, o.rotation_spread_deg, &rng);
   ParamVector d{};
-  for (int i = kHandEyeOffset; i < kHandEyeOffset + kPoseSize; ++i) {
-    const double spread = i < kHandEyeOffset + 3 ? o.translation_spread_mm : o.rotation_spread_deg;
-    const double u = 2.0 * Uniform01(&rng) - 1.0;  // drawn for every parameter: fixed order
-    if (o.calibration.optimize[i]) d[i] = spread * u;
+  for (int k = 0; k < kPoseSize; ++k) {
+    if (o.calibration.optimize[kHandEyeOffset + k]) d[kHandEyeOffset + k] = offset[k];
   }
   return d;
 }

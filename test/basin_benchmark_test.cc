@@ -29,8 +29,10 @@ TEST(BasinBenchmarkTest, StartsWithinTheSpreadsAndRunsClassifiedByTheirStd) {
   b.seed = 3;
   const BasinReport report = RunBasinBenchmark(sim.scans, o, so.truth, b);
   ASSERT_EQ(report.runs.size(), 2u);
-  EXPECT_EQ(report.reached, 2);
-  EXPECT_EQ(report.not_converged + report.converged_elsewhere, 0);
+  EXPECT_EQ(report.Count(BasinOutcome::kReached), 2);
+  EXPECT_EQ(
+      report.Count(BasinOutcome::kNotConverged) + report.Count(BasinOutcome::kConvergedElsewhere),
+      0);
   for (const BasinRun& r : report.runs) {
     for (int i = 0; i < kNumParams; ++i) {
       const bool pose = i >= kHandEyeOffset;
@@ -54,7 +56,7 @@ TEST(BasinBenchmarkTest, StartsWithinTheSpreadsAndRunsClassifiedByTheirStd) {
   b.starts = 1;
   b.max_std_ratio = 1e-6;
   const BasinReport strict = RunBasinBenchmark(sim.scans, o, so.truth, b);
-  EXPECT_EQ(strict.converged_elsewhere, 1);
+  EXPECT_EQ(strict.Count(BasinOutcome::kConvergedElsewhere), 1);
   EXPECT_EQ(strict.runs[0].start, report.runs[0].start);  // the same seed, the same start
 }
 

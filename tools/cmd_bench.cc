@@ -81,15 +81,15 @@ int RunBasin(const ScanSet& scans, const CalibrationOptions& options, const Para
       "basin: %d of %d starts reached the truth (every free parameter within %.3g reported std),"
       " %d not converged, %d converged elsewhere; starts within +-%.3g deg / +-%.3g mm (%s%s%s),"
       " seed %d\n",
-      report.reached, basin.starts, basin.max_std_ratio, report.not_converged,
-      report.converged_elsewhere, basin.rotation_spread_deg, basin.translation_spread_mm,
-      basin.hand_eye ? "hand-eye" : "", basin.hand_eye && basin.plate ? ", " : "",
-      basin.plate ? "plate" : "", basin.seed);
+      report.Count(BasinOutcome::kReached), basin.starts, basin.max_std_ratio,
+      report.Count(BasinOutcome::kNotConverged), report.Count(BasinOutcome::kConvergedElsewhere),
+      basin.rotation_spread_deg, basin.translation_spread_mm, basin.hand_eye ? "hand-eye" : "",
+      basin.hand_eye && basin.plate ? ", " : "", basin.plate ? "plate" : "", basin.seed);
   std::printf(
       "per calibration (with its uncertainty): median %.1f s, range %.1f-%.1f s; %.0f s in all\n",
       report.median_seconds, report.min_seconds, report.max_seconds, report.seconds_total);
   // A run reported converged at a wrong place is the one outcome a user cannot see: exit 1.
-  return report.converged_elsewhere > 0 ? 1 : 0;
+  return report.Count(BasinOutcome::kConvergedElsewhere) > 0 ? 1 : 0;
 }
 
 BasinOptions ParseBasin(const Args& args) {
