@@ -36,6 +36,7 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
     const ojson& p = it.value();
     if (p.is_number()) {  // shorthand: "f": 8.0
       o->values[i] = r.Number(p, place);
+      o->value_left_out[i] = false;
       continue;
     }
     if (!p.is_object()) {
@@ -45,18 +46,24 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
     if (is_result) {
       r.KnownKeys(p, place,
                   {"value", "std", "optimized", "optimize", "initial", "unit", "weight", "ri",
-                   "truth", "error"});
+                   "truth", "error", "u"});
     } else {
-      r.KnownKeys(p, place, {"value", "optimize", "weight", "ri", "unit", "comment"});
+      r.KnownKeys(p, place, {"value", "optimize", "weight", "ri", "unit", "u", "comment"});
     }
     if (!p.contains("value")) r.Fail(place, "\"value\" is missing");
     const bool pose = ParamTable()[i].group == ParamGroup::kHandEye ||
                       ParamTable()[i].group == ParamGroup::kPlate;
     if (!is_result && pose && p["value"].is_string() && p["value"].get<std::string>() == "auto") {
       auto_place[i] = place + ".value";  // checked per pose below
+      o->value_left_out[i] = false;
     } else {
       o->values[i] = r.Number(p["value"], place + ".value");
+      o->value_left_out[i] = false;
     }
+    r.IfPresent(p, "u", place, [&](const ojson& v, const std::string& pl) {
+      o->stated_u[i] = r.Number(v, pl);
+      if (!(o->stated_u[i] >= 0.0)) r.Fail(pl, "must be >= 0 (a standard uncertainty)");
+    });
     auto optimize = [&](const ojson& v, const std::string& pl) {
       o->optimize[i] = r.Bool(v, pl);
       o->optimize_stated[i] = true;
@@ -95,6 +102,14 @@ void ParseParameters(const Reader& r, const ojson& params, bool is_result, Calib
                  ParamName(offset) + " ... " + ParamName(offset + kPoseSize - 1) + ")");
     }
     *start = StartSource::kAuto;
+  }
+  for (int i = 0; i < kNumParams; ++i) {
+    if (o->stated_u[i] > 0.0 && o->optimize[i]) {
+      r.Fail("parameters." + std::string(ParamName(i)) + ".u",
+             "is stated, but " + std::string(ParamName(i)) +
+                 " is free: \"u\" is the uncertainty of a fixed value (set \"optimize\": false, "
+                 "or leave \"u\" out: a free parameter's std comes from the fit)");
+    }
   }
 }
 
@@ -202,6 +217,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
     s.ReadInteger("min_stage_points", &lm.min_stage_points);
     s.ReadEnum("loss", &lm.loss);
+    s.ReadEnum("final_stage_loss", &lm.final_stage_loss);
     s.ReadBool("final_stage_gated", &lm.final_stage_gated);
     s.ReadEnum("final_stage_residual", &lm.final_stage_residual);
     s.ReadNumber("huber_scale_mm", &lm.huber_scale_mm);
@@ -267,6 +283,7 @@ CalibrationOptions ParseConfig(const ojson& j, const std::string& name, bool req
     r.Fail("format", std::string("missing (expected \"") + kConfigFormat + "\")");
   const std::string format = r.String(j["format"], "format");
   CalibrationOptions o;
+  o.value_left_out.fill(true);  // until a "value" is read
   if (format == kConfigFormat) {
     r.KnownKeys(j, "",
                 {"format", "parameters", "plate", "gate", "clipping", "reduction", "solver",
@@ -365,6 +382,9 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                             {"weight", o.weight[i]},
                             {"ri", o.ri[i]},
                             {"unit", ParamTable()[i].unit}};
+    if (o.stated_u[i] > 0.0) params[ParamName(i)]["u"] = o.stated_u[i];
+    // Left out, cU and cV take the scans' image centre (solver/data_checks.h, AdaptToScans).
+    if ((i == kCU || i == kCV) && o.value_left_out[i]) params.erase(ParamName(i));
     const bool auto_start =
         (i >= kHandEyeOffset && i < kHandEyeOffset + kPoseSize &&
          o.hand_eye_start == StartSource::kAuto) ||
@@ -397,6 +417,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"retry_with_hand_eye_rotation_held", o.lm.retry_with_hand_eye_rotation_held},
                  {"fallback_to_auto_start", o.fallback_to_auto_start},
                  {"loss", ToString(o.lm.loss)},
+                 {"final_stage_loss", ToString(o.lm.final_stage_loss)},
                  {"final_stage_gated", o.lm.final_stage_gated},
                  {"final_stage_residual", ToString(o.lm.final_stage_residual)},
                  {"huber_scale_mm", o.lm.huber_scale_mm},

@@ -41,6 +41,7 @@ ojson MonteCarloToJson(const MonteCarloReport& r, const std::string& preset,
                                   {"spread", NumberOrNull(p.spread)},
                                   {"std_robot", NumberOrNull(p.std_robot)},
                                   {"std_independent", NumberOrNull(p.std_independent)},
+                                  {"std_stated", NumberOrNull(p.std_stated)},
                                   {"ratio_robot", NumberOrNull(p.std_robot / p.spread)},
                                   {"ratio_independent", NumberOrNull(p.std_independent / p.spread)},
                                   {"within_3_std", NumberOrNull(p.within_3_std)}};
@@ -64,7 +65,8 @@ ojson MonteCarloToJson(const MonteCarloReport& r, const std::string& preset,
                     {"values", Params(run.values, free)},
                     {"truth", Params(run.truth, free)},
                     {"std_robot", Params(run.std_robot, free)},
-                    {"std_independent", Params(run.std_independent, free)}});
+                    {"std_independent", Params(run.std_independent, free)},
+                    {"std_stated", Params(run.std_stated, free)}});
   }
   j["run_list"] = runs;
   j["configuration"] = ConfigToJson(o.calibration);

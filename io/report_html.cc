@@ -376,6 +376,7 @@ void Gum(std::ostringstream& h, const ResultRecord& r) {
       {"detection", &g.detection},
       {"robot", &g.robot},
       {"transformation", &g.transformation},
+      {"stated (fixed parameters' u)", &g.stated},
       {"combined", &g.combined}};
   for (const auto& [row, v] : rows) {
     h << "<tr><td>" << row << "</td>";

@@ -76,7 +76,8 @@ ojson Matrix(const Eigen::MatrixXd& m) {
 }
 
 // docs/formats.md, "uncertainty".
-ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
+ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o,
+                      const ParamVector& stated) {
   const CovarianceEstimate& c = r.covariance;
   ojson j;
   j["computed"] = c.computed;
@@ -95,6 +96,7 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   j["u_robot_deg"] = o.u_robot_deg;
   j["u_jitter_mm"] = o.u_jitter_mm;
   j["points"] = c.points;
+  j["points_pulled"] = c.points_pulled;  // beyond the final stage's Huber c (solver/covariance.h)
   j["rank"] = c.rank;
   j["svd_threshold"] = o.svd_threshold;
   j["residual_std_mm"] = std::sqrt(c.s2_mm2);
@@ -107,6 +109,19 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   j["undetermined"] = undetermined;  // they carry a null direction: no std
   j["std_independent"] = std_ind;
   j["std_robot"] = std_rob;
+  if (c.stated.rows() == static_cast<Eigen::Index>(c.params.size())) {
+    // The fixed parameters' stated u (type B) and each free parameter's std from them alone
+    // (included in std_independent and std_robot: solver/covariance.h).
+    ojson stated_u = ojson::object(), std_stated = ojson::object();
+    for (int q = 0; q < kNumParams; ++q) {
+      if (stated[q] > 0.0) stated_u[ParamName(q)] = stated[q];
+    }
+    for (size_t a = 0; a < c.params.size(); ++a) {
+      std_stated[ParamName(c.params[a])] = NumberOrNull(c.StdAt(c.stated, a));
+    }
+    j["stated_u"] = stated_u;
+    j["std_stated"] = std_stated;
+  }
   j["covariance"] = Matrix(c.Chosen());
   j["correlation"] = Matrix(c.Correlation());
   j["singular_values_weighted"] = std::vector<double>(
@@ -169,6 +184,7 @@ ojson GumJson(const GumBudget& g) {
   j["budget_mm"] = {{"detection", axes(g.detection)},
                     {"robot", axes(g.robot)},
                     {"transformation", axes(g.transformation)},
+                    {"stated", axes(g.stated)},
                     {"combined", axes(g.combined)}};
   return j;
 }
@@ -207,6 +223,8 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                       {"extrinsics_only", s.extrinsics_only},
                       {"loss", ToString(s.loss)},
                       {"loss_scale_mm", s.loss_scale_mm},
+                      {"loss_detection_px", s.loss_detection_px},
+                      {"loss_floor_mm", s.loss_floor_mm},
                       {"profile_stride", s.profile_stride},
                       {"gate_mm", s.gate_mm},
                       {"residual", ToString(s.residual)},
@@ -275,7 +293,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                        {"evaluations", h.evaluations}});
   }
   j["history"] = history;
-  j["uncertainty"] = UncertaintyJson(r, options.uncertainty);
+  j["uncertainty"] = UncertaintyJson(r, options.uncertainty, options.stated_u);
   j["gum_budget"] = GumJson(r.gum);
   j["robot_frames"] = RobotFramesJson(r.values, r.covariance, provenance.pose_convention);
   j["configuration"] = ConfigToJson(options);
@@ -543,6 +561,7 @@ void ReadGum(const RecordReader& r, const ojson& g, GumBudget* out) {
         {"detection", &out->detection},
         {"robot", &out->robot},
         {"transformation", &out->transformation},
+        {"stated", &out->stated},
         {"combined", &out->combined}};
     for (const auto& [key, target] : rows) {
       const ojson* v = r.Find(*b, key);

@@ -10,8 +10,12 @@ const std::array<ParamInfo, kNumParams>& ParamTable() {
   using G = ParamGroup;
   static const std::array<ParamInfo, kNumParams> kTable = {{
       {"f", "mm", G::kIntrinsic, 8.0, true, 0.1, 0.1},
-      {"cU", "pix", G::kIntrinsic, 329.5, false, 0.1, 0.0},
-      {"cV", "pix", G::kIntrinsic, 247.0, false, 0.1, 0.0},
+      // The principal point's defaults: the image centre ((W-1)/2, (H-1)/2) of the paper's 659 x
+      // 494 camera under the pixel-centre convention (docs/model.md; Table A1's 329.5, 247 are W/2,
+      // H/2). Left out of a configuration, cU and cV take the scans' own image centre
+      // (solver/data_checks.h, AdaptToScans).
+      {"cU", "pix", G::kIntrinsic, 329.0, false, 0.1, 0.0},
+      {"cV", "pix", G::kIntrinsic, 246.5, false, 0.1, 0.0},
       {"alpha", "deg", G::kIntrinsic, 12.0, true, 0.01, 0.1},
       {"theta", "deg", G::kIntrinsic, 0.0, false, 0.01, 0.0},
       {"L", "mm", G::kIntrinsic, 30.0, true, 0.01, 0.1},

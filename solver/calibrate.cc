@@ -18,6 +18,12 @@ namespace lpcal {
 
 namespace {
 
+// Above this share of the points beyond the final stage's Huber scale, a warning names the
+// gate: a clean simulation leaves 0.27 % (one Gaussian) to 0.7 % (the paper's robot) beyond
+// it, 1 % of gross outliers 1.1 %, where the std widen by at most 6 %; at 5 % they widened by
+// up to 23 % (docs/model.md).
+constexpr double kPulledShareWarning = 0.03;
+
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point t0) {
@@ -142,12 +148,37 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
                                 ? ResidualForm::kHeight
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
+  // The final stage's loss: LM's Huber (or plain squares) at the scale its final stage used,
+  // else the gate of the reported DEV (Powell's merit, LM's final_stage_gated).
+  PointLoss loss = PointLoss::Gated(result->gate_mm);
+  if (options.method == SolverMethod::kLm && !options.lm.final_stage_gated &&
+      !result->stages.empty()) {
+    const StageRecord& last = result->stages.back();
+    loss = last.loss == LossType::kHuber
+               ? PointLoss::Huber(last.loss_scale_mm, last.loss_detection_px, last.loss_floor_mm,
+                                  options.lm.huber_scale_mm > 0.0 ? 0.0 : options.gate.max_dz_mm)
+               : PointLoss::Squared();
+  }
   const InformationSums sums =
-      AccumulateInformation(obs, result->values, options.plate, surface, result->gate_mm, form,
+      AccumulateInformation(obs, result->values, options.plate, surface, loss, form,
                             options.uncertainty, options.lm.threads);
-  result->covariance =
-      CovarianceFromInformation(sums, options.optimize, options.weight, options.uncertainty);
+  result->covariance = CovarianceFromInformation(sums, options.optimize, options.weight,
+                                                 options.uncertainty, options.stated_u);
   for (const std::string& w : result->covariance.warnings) result->warnings.push_back(w);
+  // Many points beyond Huber's c: gross outliers, each pulling with c (solver/covariance.h).
+  const CovarianceEstimate& c = result->covariance;
+  const double pulled_share = static_cast<double>(c.points_pulled) /
+                              static_cast<double>(std::max<size_t>(1, c.points + c.points_pulled));
+  if (pulled_share > kPulledShareWarning) {
+    std::ostringstream w;
+    w.precision(3);
+    w << 100.0 * pulled_share
+      << " % of the points lie beyond the final stage's Huber scale (gross outliers: a "
+         "reflection, a second line?); each pulls with the constant c and widens the std "
+         "(measured against the gate on simulations: up to 1.23x with 5 %, 1.42x with 10 % "
+         "outliers, docs/model.md); solver.final_stage_gated true leaves them out entirely";
+    result->warnings.push_back(w.str());
+  }
   result->identifiability = AnalyzeIdentifiability(result->covariance, options.uncertainty);
   for (const std::string& w : result->identifiability.warnings) result->warnings.push_back(w);
   result->gum = ComputeGumBudget(scans, obs, result->values, result->covariance, options);
@@ -160,10 +191,10 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
                             const std::atomic<bool>* cancel) {
   const Clock::time_point t0 = Clock::now();
   CalibrationResult result;
-  // The parameters the scans' kind does not have held fixed (solver/data_checks.h); one
-  // stated free refuses the options.
+  // The parameters the scans' kind does not have held fixed, the principal point left out
+  // at the image centre (solver/data_checks.h); one stated free refuses the options.
   CalibrationOptions options = requested;
-  if (const std::optional<DataProblem> p = AdaptToPointForm(scans.points, &options)) {
+  if (const std::optional<DataProblem> p = AdaptToScans(scans, &options)) {
     result.refused = true;
     result.optimized = requested.optimize;
     result.initial = result.values = requested.values;

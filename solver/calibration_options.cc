@@ -32,6 +32,13 @@ std::string CalibrationOptions::Check(bool require_free) const {
     if (!std::isfinite(values[i])) err << "parameter " << ParamName(i) << " is not finite; ";
     if (!(weight[i] > 0.0)) err << "parameter " << ParamName(i) << ": weight must be > 0; ";
     if (!(ri[i] >= 0.0)) err << "parameter " << ParamName(i) << ": ri must be >= 0; ";
+    if (!(stated_u[i] >= 0.0) || !std::isfinite(stated_u[i])) {
+      err << "parameter " << ParamName(i) << ": u must be finite and >= 0; ";
+    } else if (stated_u[i] > 0.0 && optimize[i]) {
+      err << "parameter " << ParamName(i)
+          << ": u is stated, but the parameter is free: u is the uncertainty of a fixed value "
+             "(its std comes from the fit); ";
+    }
   }
   if (!(values[kF] > 0.0)) err << "f must be > 0 mm (is " << values[kF] << "); ";
   if (!(values[kL] > 0.0)) err << "L must be > 0 mm (is " << values[kL] << "); ";
@@ -134,6 +141,10 @@ std::string CalibrationOptions::Check(bool require_free) const {
   }
   if (!(lm.cauchy_auto_factor > 0.0) || !(lm.cauchy_scale_mm >= 0.0)) {
     err << "solver: Cauchy scale settings must be positive; ";
+  }
+  if (lm.final_stage_loss == LossType::kCauchy) {
+    err << "solver.final_stage_loss must be \"huber\" or \"none\" (is \"cauchy\": the final "
+           "stage's covariance is Huber's; Cauchy serves the stages before it, solver.loss); ";
   }
   if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";
   if (lm.max_pitch_shift_reruns < 0) err << "solver.max_pitch_shift_reruns must be >= 0; ";

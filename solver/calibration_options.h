@@ -89,10 +89,17 @@ struct LmOptions {
   // - "huber" (huber_auto_factor 3: > 99 % of Gaussian points in the quadratic zone): each
   //   outlier pulls with the constant force c; 10 % of them moved a coarse stage.
   LossType loss = LossType::kCauchy;
-  // The final stage minimizes the squares of the residuals that the gate (eq. 17) accepts at
-  // its start instead of the robust cost: with the height form the reported DEV itself, with
-  // the detection form its d ~ e (solver/profile_cost.h). false: `loss` there too.
-  bool final_stage_gated = true;
+  // The final stage's loss (solver/point_loss.h): "huber" (the design's: a Huber loss in
+  // place of the paper's hard gate; its scale huber_scale_mm, or when that is <= 0
+  // huber_auto_factor times the robust sigma at the stage's start) or "none" (plain squares).
+  // Cauchy is not offered here: the covariance (solver/covariance.h) is Huber's sandwich.
+  LossType final_stage_loss = LossType::kHuber;
+  // true: the final stage instead minimizes the squares of the residuals that the gate (eq. 17)
+  // accepts at its start: with the height form the reported DEV itself, with the detection
+  // form its d ~ e (solver/profile_cost.h). A gross outlier then does not pull at all (under
+  // Huber with the constant force c); the cost jumps where a point crosses the gate.
+  // Measured both ways in docs/model.md ("Loss").
+  bool final_stage_gated = false;
   // The final stage's residual (solver/profile_cost.h): "detection", the deviation along the
   // detected row v where the noise is, in mm (no errors-in-variables bias: with "height"
   // detection noise of 0.3 px pulled f and L 4-5 std high on a detection-only simulation), or
@@ -199,6 +206,16 @@ struct CalibrationOptions {
   // Which optimize flags a configuration stated (io/config_io.h); the others are defaults,
   // which AdaptToPointForm (solver/data_checks.h) may change for the scans' kind.
   ParamFlags optimize_stated{};
+  // Which values a configuration left out (io/config_io.h): those hold the table's default
+  // (model/parameters.cc), except cU and cV, which then take the scans' image centre
+  // ((W-1)/2, (H-1)/2; solver/data_checks.h, AdaptToScans). All false (a library caller's
+  // values are taken as given) unless a configuration file was read.
+  ParamFlags value_left_out{};
+  // A fixed parameter's stated standard uncertainty ("u", same unit; type B): carried into
+  // every free parameter's std through the fit's sensitivity to it and into the GUM budget
+  // (solver/covariance.h, "Stated uncertainties"). 0: the value counts as exact. Only on
+  // fixed parameters (Check()).
+  ParamVector stated_u{};
   // "value": "auto" for the six hand-eye or the six plate-pose parameters (all six of a pose
   // or none): their values are then found from the data before the solve
   // (solver/auto_start.h) and `values` holds placeholders for them.

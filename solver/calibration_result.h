@@ -41,6 +41,8 @@ struct StageRecord {
   bool extrinsics_only = false;
   LossType loss = LossType::kNone;  // the robust loss of a stage before the final one
   double loss_scale_mm = 0.0;       // its scale c (solver/point_loss.h); 0: no such loss
+  double loss_detection_px = 0.0;   // > 0: Huber's per-point scale (point_loss.h): k sigma_v
+  double loss_floor_mm = 0.0;       // and k tau
   double gate_mm = 0.0;             // > 0: squares gated at this |e| (the final stage)
   ResidualForm residual = ResidualForm::kHeight;  // solver/profile_cost.h
   int profile_stride = 1;                         // every n-th profile was used in this stage

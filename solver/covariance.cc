@@ -41,13 +41,16 @@ struct ScanSums {
   Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(P, P);   // sum s_i^2 a a^T
   double s2 = 0.0;                                    // sum s_i^2
   double g2 = 0.0;                                    // sum |g|^2 (the jitter's trace)
+  Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);    // sum over pulled points psi^2 a a^T
   double sum_sq = 0.0;
   size_t points = 0;
+  size_t pulled = 0;
 };
 
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
                     const ParamVector& values, const PlateGeometry& plate,
-                    const PlateSurface& surface, double gate_mm, ResidualForm form, ScanSums* out) {
+                    const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
+                    ScanSums* out) {
   const double* intr = values.data() + kIntrinsicOffset;
   const double* he = values.data() + kHandEyeOffset;
   const double* pl = values.data() + kPlateOffset;
@@ -62,8 +65,9 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     const ProfileObservation& po = obs.profiles[k];
     const int n = static_cast<int>(po.end - po.begin);
     scales.resize(n);
+    // The raw residuals e and slopes de/dp; the loss decides below what each point counts for.
     const std::unique_ptr<ProfileCost> owned(ProfileCost::Of(
-        obs, po, plate, surface, PointLoss::Gated(gate_mm), detection ? scales.data() : nullptr));
+        obs, po, plate, surface, PointLoss::Squared(), detection ? scales.data() : nullptr));
     const ProfileCost& cost = *owned;
     // s_i: the detection form's scale, and in either form the weight of the detection noise
     // (de/dv at the root; the height residual moves by the same e' delta to first order).
@@ -79,11 +83,21 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     accepted.resize(n, P);
     int rows = 0;
     for (int i = 0; i < n; ++i) {
-      if (!(std::abs(r[i]) < gate_mm)) continue;  // gated out: no residual, no slope
+      const double e = std::abs(r[i]);
+      const bool gated = loss.kind == PointLoss::Kind::kGated;
+      const double c = loss.AtSlope(scales[i]).scale;  // Huber's per-point c_i (point_loss.h)
+      const bool inside =
+          loss.kind == PointLoss::Kind::kSquared || (gated ? e < loss.scale : e <= c);
+      if (!inside && (gated || !std::isfinite(r[i]))) continue;  // no residual, no slope
       Eigen::Matrix<double, P, 1> a;
       a.segment<kNumIntrinsics>(kIntrinsicOffset) = j0.row(i).transpose();
       a.segment<kPoseSize>(kHandEyeOffset) = j1.row(i).transpose();
       a.segment<kPoseSize>(kPlateOffset) = j2.row(i).transpose();
+      if (!inside) {  // Huber beyond c: a constant pull psi = c sign(e), no slope (psi' = 0)
+        out->O.noalias() += c * c * a * a.transpose();
+        ++out->pulled;
+        continue;
+      }
       // g = dr/dP_B = -dr/d(X_BR, Y_BR, Z_BR); the lever P_B - o_S = R_BS P_S.
       const Eigen::Vector3d g = -a.segment<3>(kPlateOffset);
       double p_s[3], lever[3];
@@ -119,8 +133,9 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
 
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
-                                      double gate_mm, ResidualForm form,
+                                      const PointLoss& loss, ResidualForm form,
                                       const UncertaintyOptions& options, int threads) {
+  CHECK(loss.kind != PointLoss::Kind::kCauchy) << "no final-stage covariance under Cauchy";
   int n_scans = 0;
   for (const ProfileObservation& po : obs.profiles) n_scans = std::max(n_scans, po.scan + 1);
   std::vector<std::vector<size_t>> by_scan(n_scans);
@@ -128,7 +143,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   std::vector<ScanSums> per_scan(n_scans);
   ParallelFor(n_scans, threads, [&](size_t begin, size_t end) {
     for (size_t s = begin; s < end; ++s) {
-      AccumulateScan(obs, by_scan[s], values, plate, surface, gate_mm, form, &per_scan[s]);
+      AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, &per_scan[s]);
     }
   });
   const double ut2 = options.u_robot_mm * options.u_robot_mm;
@@ -142,6 +157,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.B = Eigen::MatrixXd::Zero(P, P);
   sums.Hs = Eigen::MatrixXd::Zero(P, P);
   sums.R = Eigen::MatrixXd::Zero(P, P);
+  sums.O = Eigen::MatrixXd::Zero(P, P);
   for (const ScanSums& s : per_scan) {  // in scan order: the same sums on any thread count
     sums.H += s.H;
     AppendRows(s.R, &sums.R);
@@ -151,6 +167,8 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
     sums.trace_robot += (u_diag.asDiagonal() * s.E).trace() + uj2 * s.g2;
     sums.sum_sq += s.sum_sq;
     sums.points += s.points;
+    sums.O += s.O;
+    sums.pulled += s.pulled;
   }
   sums.noise = MeasureDetectionNoise(obs, values, plate, threads);
   return sums;
@@ -158,7 +176,8 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
 
 CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,
                                              const ParamVector& weights,
-                                             const UncertaintyOptions& options) {
+                                             const UncertaintyOptions& options,
+                                             const ParamVector& stated_u) {
   CovarianceEstimate c;
   c.estimate = options.estimate;
   for (int i = 0; i < P; ++i) {
@@ -225,6 +244,16 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   const double dof = static_cast<double>(sums.points) - c.rank;
   c.s2_mm2 = sums.sum_sq / dof;
   c.independent = c.s2_mm2 * H_pinv;
+  // The points Huber pulls with a constant force (beyond its c): H^+ O H^+ in both estimates.
+  const bool pulled = sums.O.rows() == P && sums.pulled > 0;
+  Eigen::MatrixXd Op = Eigen::MatrixXd::Zero(p, p);
+  if (pulled) {
+    for (int a = 0; a < p; ++a) {
+      for (int b = 0; b < p; ++b) Op(a, b) = sums.O(c.params[a], c.params[b]);
+    }
+    c.independent += H_pinv * Op * H_pinv;
+  }
+  c.points_pulled = sums.pulled;
   // The robot's predicted share of the residuals (what the fit could not absorb).
   const double robot_residual = sums.trace_robot - (H_pinv * B).trace();
   if (robot_residual > 1.5 * sums.sum_sq) {
@@ -254,7 +283,25 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   if (measured) c.sigma_v_triplets = sums.noise.triplets;
   c.sigma_v_px = std::sqrt(sigma_v2);
   c.sigma2_mm2 = sigma_v2 * sum_s2 / static_cast<double>(sums.points);
-  c.robot = sigma_v2 * H_pinv * Hs * H_pinv + H_pinv * B * H_pinv;
+  c.robot = sigma_v2 * H_pinv * Hs * H_pinv + H_pinv * (B + Op) * H_pinv;
+  // Stated uncertainties of fixed parameters: S = -H_pp^+ H_pq, C_stated = S U_q S^T.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, P);
+  bool any_stated = false;
+  for (int q = 0; q < P; ++q) {
+    if (free[q] || !(stated_u[q] > 0.0)) continue;
+    any_stated = true;
+    Eigen::VectorXd h(p);
+    for (int a = 0; a < p; ++a) h[a] = sums.H(c.params[a], q);
+    S.col(q) = -H_pinv * h;
+  }
+  if (any_stated) {
+    Eigen::VectorXd u2(P);
+    for (int q = 0; q < P; ++q) u2[q] = free[q] ? 0.0 : stated_u[q] * stated_u[q];
+    c.stated = S * u2.asDiagonal() * S.transpose();
+    c.stated_sensitivity = S;
+    c.independent += c.stated;
+    c.robot += c.stated;
+  }
   c.computed = true;
   return c;
 }

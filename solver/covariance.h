@@ -1,10 +1,19 @@
 // Covariance of the calibrated parameters at the solution, from the final stage's residuals.
 //
 //   r_i(p)   the final stage's residuals: smooth plate of the last blend width, its residual
-//            form (height or detection, solver/profile_cost.h; both in mm), the gate of eq. 17
-//            as the loss (a point beyond it contributes neither residual nor slope);
-//            i = 1..N over the accepted points
+//            form (height or detection, solver/profile_cost.h; both in mm), with the final
+//            stage's loss: the gate of eq. 17 (a point beyond it contributes neither residual
+//            nor slope) or Huber's c (below); i = 1..N over the accepted points
 //   J        dr/dp over the free parameters p (autodiff, ProfileCost); H = J^T J
+//
+// Huber in the final stage (solver/point_loss.h). The fit solves sum_i psi(r_i) J_i = 0 with
+// psi(e) = e for |e| <= c and c sign(e) beyond, so psi' = 1 inside and 0 beyond: H = J^T J
+// over the points inside (the accepted ones above), while each point beyond pulls with the
+// constant force c whatever the parameters (an outlier's sign is its own, independent of the
+// others'), so the estimate errs by -H^+ sum_beyond c_k sign(e_k) J_k more, of covariance
+//   H^+ O H^+,   O = sum_beyond c_k^2 J_k^T J_k   (c_k: the point's scale, point_loss.h),
+// added to both estimates below. (Under the gate such a point does not pull at all: with
+// gross outliers the gated fit is the more exact, Huber's the smoother; docs/model.md, "Loss".)
 //
 // Square-root information. Beside H the accumulation keeps R, upper triangular with
 // R^T R = J^T J, by Householder QR of J itself, profile by profile ([R; J_profile] -> R) and
@@ -48,6 +57,14 @@
 // H_s = H and sum s_i^2 = N, i.e. sigma^2 H^+.
 // This is what repeated calibrations under that robot show (tested against Monte Carlo);
 // C_ind is several times smaller when the robot's error dominates.
+//
+// Stated uncertainties (type B). A fixed parameter q held at a value with standard
+// uncertainty u_q ("u" in the configuration) moves the estimate: at the optimum
+// J_p^T r(p, q) = 0, so to first order H_pp dp + H_pq dq = 0 and
+//   dp = S dq,   S = -H_pp^+ H_pq   (H over every column: the fit's sensitivity to q),
+//   C_stated = S U_q S^T,   U_q = diag(u_q^2),
+// added to both C_ind and C_rob (the fixed value's error is independent of the noise and the
+// robot's). C_stated and S are kept apart for the GUM budget (solver/gum_budget.h).
 #ifndef LPCAL_SOLVER_COVARIANCE_H_
 #define LPCAL_SOLVER_COVARIANCE_H_
 
@@ -60,6 +77,7 @@
 #include "solver/calibration_options.h"
 #include "solver/detection_noise.h"
 #include "solver/observations.h"
+#include "solver/point_loss.h"
 #include "solver/profile_cost.h"
 
 namespace lpcal {
@@ -84,6 +102,8 @@ struct InformationSums {
   double trace_robot = 0;  // tr(U J_eta^T J_eta)
   double sum_sq = 0;       // sum r_i^2 (mm^2)
   size_t points = 0;       // N
+  Eigen::MatrixXd O;       // c^2 sum over the points Huber pulls J^T J (kNumParams^2; empty: none)
+  size_t pulled = 0;       // their number
   DetectionNoise noise;    // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
 };
 
@@ -94,6 +114,7 @@ struct CovarianceEstimate {
   Eigen::MatrixXd robot;        // C_rob
   CovarianceType estimate = CovarianceType::kRobot;  // which one `std` is
   size_t points = 0;
+  size_t points_pulled = 0;  // beyond Huber's c: pulling with the constant c (the header)
   int rank = 0;
   double s2_mm2 = 0.0;              // residual variance s^2
   double sigma2_mm2 = 0.0;          // its detection part (robot model), mean over points
@@ -105,6 +126,10 @@ struct CovarianceEstimate {
   // Per free parameter: it carries a null direction, so the data do not determine it and
   // Std() is NaN (the matrices keep the pseudo-inverse's minimum-norm values).
   std::vector<bool> undetermined;
+  // The stated uncertainties' part (the header): C_stated (p x p, included in both matrices
+  // above) and S (p x kNumParams, zero in the columns without a stated u). Empty: none stated.
+  Eigen::MatrixXd stated;
+  Eigen::MatrixXd stated_sensitivity;
   // J^T J over every parameter, free or not (kNumParams^2): what a fit holding some of them
   // needs to carry their uncertainty over (solver/locate.h).
   Eigen::MatrixXd information;
@@ -122,16 +147,19 @@ struct CovarianceEstimate {
 };
 
 // H, B, ... over the final stage's points (see the header comment), with the final stage's
-// residual form (the detection form's scales taken at `values`).
+// residual form (the detection form's scales taken at `values`) and loss: Gated(g), Huber(c)
+// or Squared (every point counts; Cauchy is not a final stage's loss).
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
-                                      double gate_mm, ResidualForm form,
+                                      const PointLoss& loss, ResidualForm form,
                                       const UncertaintyOptions& options, int threads);
 
-// The linear algebra of the header on given sums (tested on closed-form linear models).
+// The linear algebra of the header on given sums (tested on closed-form linear models);
+// `stated_u`: the fixed parameters' stated uncertainties (0: exact).
 CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,
                                              const ParamVector& weights,
-                                             const UncertaintyOptions& options);
+                                             const UncertaintyOptions& options,
+                                             const ParamVector& stated_u = ParamVector{});
 
 }  // namespace lpcal
 

@@ -18,11 +18,9 @@ std::vector<DataProblem> CalibrationDataErrors(const ScanSet& scans,
                                 "orientations (the paper uses 15)"});
   }
   CalibrationOptions adapted = options;
-  if (const std::optional<DataProblem> p = AdaptToPointForm(scans.points, &adapted)) {
-    out.push_back(*p);
-  }
+  if (const std::optional<DataProblem> p = AdaptToScans(scans, &adapted)) out.push_back(*p);
   if (scans.SensorXz()) return out;
-  const double cu = options.values[kCU], cv = options.values[kCV];
+  const double cu = adapted.values[kCU], cv = adapted.values[kCV];
   if (cu < 0.0 || cu > scans.width - 1) {
     std::ostringstream w;
     w << "cU = " << cu << " px lies outside the image columns [0, " << scans.width - 1 << "]";
@@ -59,6 +57,20 @@ std::optional<DataProblem> AdaptToPointForm(PointForm form, CalibrationOptions* 
   }
   for (int i = 0; i < kNumParams; ++i) {
     if (!AppliesToPointForm(i, form)) options->optimize[i] = false;
+  }
+  return std::nullopt;
+}
+
+std::optional<DataProblem> AdaptToScans(const ScanSet& scans, CalibrationOptions* options) {
+  if (std::optional<DataProblem> p = AdaptToPointForm(scans.points, options)) return p;
+  if (scans.SensorXz()) return std::nullopt;
+  if (options->value_left_out[kCU] && scans.width > 0) {
+    options->values[kCU] = 0.5 * (scans.width - 1);
+    options->value_left_out[kCU] = false;
+  }
+  if (options->value_left_out[kCV] && scans.height > 0) {
+    options->values[kCV] = 0.5 * (scans.height - 1);
+    options->value_left_out[kCV] = false;
   }
   return std::nullopt;
 }

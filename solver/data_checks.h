@@ -4,6 +4,7 @@
 //   - fewer than two scans: the hand-eye needs scans from several robot orientations;
 //   - a principal point (cU, cV) outside the image (image_v scans);
 //   - a parameter free that the scans' kind does not have (AdaptToPointForm).
+// Each check sees the options as AdaptToScans adapts them to the scans.
 // AdaptToPointForm: image_v scans have no scale corrections sx, sz; sensor_xz scans no
 // camera (f .. dV: the factory calibration stands in for it). Such a parameter is held fixed
 // (and ignored: it does not enter the model) when its optimize flag is a default; stated
@@ -57,6 +58,10 @@ std::vector<DataProblem> CalibrationDataErrors(const ScanSet& scans,
 // The parameters that do not apply to `form`'s scans, held fixed where `options` left them
 // at their default; the first one stated free, if any, as a problem (nothing changed then).
 std::optional<DataProblem> AdaptToPointForm(PointForm form, CalibrationOptions* options);
+// AdaptToPointForm, then for image_v scans the principal point a configuration left out
+// (value_left_out) put at the image centre of the pixel-centre convention: cU = (W-1)/2,
+// cV = (H-1)/2 (cV only when the file gives the height); both then no longer count as left out.
+std::optional<DataProblem> AdaptToScans(const ScanSet& scans, CalibrationOptions* options);
 // Whether parameter i enters the model of `form`'s scans.
 bool AppliesToPointForm(int param, PointForm form);
 

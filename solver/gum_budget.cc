@@ -110,33 +110,52 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
 
   g.covariance_estimate = covariance.estimate;
   const Eigen::MatrixXd* C = covariance.computed ? &covariance.Chosen() : nullptr;
-  double sum_det = 0.0, sum_rob = 0.0, sum_tp = 0.0;
+  double sum_det = 0.0, sum_rob = 0.0, sum_tp = 0.0, sum_st = 0.0;
   for (int a = 0; a < 3; ++a) {
     const double det = std::pow(g.c_u[a] * g.u_u_px, 2) + std::pow(g.c_v[a] * g.u_v_px, 2);
     const double rob = uo.u_robot_mm * uo.u_robot_mm + ur * ur * (l2 - lever_r[a] * lever_r[a]) +
                        uo.u_jitter_mm * uo.u_jitter_mm;
+    // Transformation: c_p (C - C_stated) c_p^T (C holds the stated part: the line below).
+    const size_t p = covariance.params.size();
+    const bool stated = C && covariance.stated.rows() == static_cast<Eigen::Index>(p);
     double tp = 0.0;
     if (C) {
-      for (size_t i = 0; i < covariance.params.size(); ++i) {
-        for (size_t j = 0; j < covariance.params.size(); ++j) {
-          tp +=
-              g.c_param[a][covariance.params[i]] * (*C)(i, j) * g.c_param[a][covariance.params[j]];
+      for (size_t i = 0; i < p; ++i) {
+        for (size_t j = 0; j < p; ++j) {
+          const double cij = (*C)(i, j) - (stated ? covariance.stated(i, j) : 0.0);
+          tp += g.c_param[a][covariance.params[i]] * cij * g.c_param[a][covariance.params[j]];
         }
       }
     }
     tp = std::max(0.0, tp);
+    // Stated: sum_q (dP/dq + c_p S_q)^2 u_q^2, the point's total derivative with respect to
+    // the fixed value q (directly and through the fit's response S).
+    double st = 0.0;
+    if (stated) {
+      for (int q = 0; q < kNumParams; ++q) {
+        if (!(options.stated_u[q] > 0.0)) continue;
+        double total = g.c_param[a][q];
+        for (size_t i = 0; i < p; ++i) {
+          total += g.c_param[a][covariance.params[i]] * covariance.stated_sensitivity(i, q);
+        }
+        st += std::pow(total * options.stated_u[q], 2);
+      }
+    }
     g.detection[a] = std::sqrt(det);
     g.robot[a] = std::sqrt(rob);
     g.transformation[a] = std::sqrt(tp);
-    g.combined[a] = std::sqrt(det + rob + tp);
+    g.stated[a] = std::sqrt(st);
+    g.combined[a] = std::sqrt(det + rob + tp + st);
     sum_det += det;
     sum_rob += rob;
     sum_tp += tp;
+    sum_st += st;
   }
   g.detection[3] = std::sqrt(sum_det);
   g.robot[3] = std::sqrt(sum_rob);
   g.transformation[3] = std::sqrt(sum_tp);
-  g.combined[3] = std::sqrt(sum_det + sum_rob + sum_tp);
+  g.stated[3] = std::sqrt(sum_st);
+  g.combined[3] = std::sqrt(sum_det + sum_rob + sum_tp + sum_st);
   g.computed = true;
   return g;
 }

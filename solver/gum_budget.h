@@ -11,7 +11,11 @@
 //                   moves the point by omega x l, whose i-th component has variance
 //                   u_r^2 (|l|^2 - l_i^2) for omega ~ u_r per axis; a translation by t)
 //   detection       u_det,i^2 = (dP_i/du u_U)^2 + (dP_i/dv u_V)^2
-//   per axis        u_c,i = sqrt(u_tp,i^2 + u_rob,i^2 + u_det,i^2)              (eqs. 19-21)
+//   stated          u_st,i^2 = sum_q (dP_i/dq + c_i S_q)^2 u_q^2 over the fixed parameters q
+//                   with a stated uncertainty u_q (type B; S_q the fit's response to q,
+//                   solver/covariance.h): the point's total derivative with respect to q. Its
+//                   share of C is taken out of the transformation term (C - C_stated there)
+//   per axis        u_c,i = sqrt(u_tp,i^2 + u_rob,i^2 + u_det,i^2 + u_st,i^2)   (eqs. 19-21)
 //   Euclidean       u_c = sqrt(u_c,X^2 + u_c,Y^2 + u_c,Z^2), and so for each contribution
 //                   (Table 4's rows: e.g. the robot's 0.173 mm = sqrt(3) x 0.1 mm)    (eq. 22)
 // All derivatives by autodiff (one Jet over the 26 parameters and u, v).
@@ -23,6 +27,7 @@
 //    itself, where the paper writes dY_R/dc_U and dZ_R/dc_V (the same up to sign for a shift).
 //  - The robot's rotation and jitter: the paper's u_robot is a translation per axis (u_t);
 //    u_r (the rotation's lever) and u_j (a per-profile jitter) are lpcal's, 0 gives the paper's.
+//  - The stated line: the paper counts its fixed parameters (cU, cV, theta, ...) as exact.
 //  - u_V from detection alone: the paper took it from the data; here it is the result's one
 //    sigma_v (solver/covariance.h): measured from the second differences of the flat-top
 //    residuals (solver/detection_noise.h), which the robot's per-scan rigid error does not
@@ -63,7 +68,7 @@ struct GumBudget {
   double u_robot_mm = 0.0, u_robot_deg = 0.0, u_jitter_mm = 0.0;
   CovarianceType covariance_estimate = CovarianceType::kRobot;  // which covariance u_tp used
   // Per axis X, Y, Z and, last, the Euclidean combination.
-  std::array<double, 4> detection{}, robot{}, transformation{}, combined{};
+  std::array<double, 4> detection{}, robot{}, transformation{}, stated{}, combined{};
 };
 
 // `values`, `covariance` at the solution. Robot and jitter from options.uncertainty.

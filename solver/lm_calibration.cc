@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/covariance.h"
+#include "solver/detection_noise.h"
 #include "solver/deviation.h"
+#include "solver/median.h"
 #include "solver/pitch_shift.h"
 #include "solver/profile_cost.h"
 #include "solver/start_attempts.h"
@@ -85,6 +88,20 @@ class ProgressCallback : public ceres::IterationCallback {
 
 CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
     : obs_(obs), options_(options), values_(options.values) {}
+
+std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface) const {
+  std::vector<double> slopes(obs_.NumPoints(), std::nan(""));
+  const double* parameters[3] = {values_.data() + kIntrinsicOffset, values_.data() + kHandEyeOffset,
+                                 values_.data() + kPlateOffset};
+  ParallelFor(obs_.profiles.size(), options_.lm.threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      const ProfileObservation& p = obs_.profiles[k];
+      const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(obs_, p, options_.plate, surface));
+      cost->DetectionScales(parameters, slopes.data() + p.begin);
+    }
+  });
+  return slopes;
+}
 
 std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
                                                           const PointLoss& loss, int profile_stride,
@@ -194,6 +211,31 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
 
 namespace {
 
+// The final stage's automatic Huber with its per-point scale (solver/point_loss.h): sigma_v
+// measured from the flat-top second differences (solver/detection_noise.h) and tau from the
+// residuals; one c (FinalStageLoss) where sigma_v cannot be measured.
+PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& options,
+                        const PlateSurface& surface, int threads, const CalibrationProblem& cp,
+                        const std::function<double()>& robust_sigma) {
+  const DetectionNoise noise = MeasureDetectionNoise(obs, cp.values(), options.plate, threads);
+  auto one_c = [&] { return FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm); };
+  if (noise.triplets < kMinNoiseTriplets || !(noise.sigma_v > 0.0)) return one_c();
+  const std::vector<double> slopes = cp.Slopes(surface);
+  const std::vector<double> e = PlateResiduals(obs, cp.values(), options.plate, surface, threads);
+  const double tau = ResidualFloor(e, slopes, noise.sigma_v);
+  std::vector<double> magnitude;
+  for (double s : slopes) {
+    if (std::isfinite(s)) magnitude.push_back(std::abs(s));
+  }
+  if (magnitude.empty()) return one_c();
+  const double k = options.lm.huber_auto_factor;
+  const double s_ref = Median(magnitude);
+  const double detection_px = k * noise.sigma_v, floor_mm = k * tau;
+  const double c =
+      std::max(options.lm.huber_min_scale_mm, std::hypot(detection_px * s_ref, floor_mm));
+  return PointLoss::Huber(c, detection_px, std::max(floor_mm, 0.0), options.gate.max_dz_mm);
+}
+
 // One stage of the plan from cp's values: the loss (the gate after `dev_before` for the final
 // stage, else Huber at the stage's start), Ceres' LM, and the stage's record. Iterations go to
 // `outcome` (history, counters, warnings); `usable`/`cancelled` are set there.
@@ -213,11 +255,22 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     stage.gate_mm = dev_before.gate_mm;
     loss = PointLoss::Gated(dev_before.gate_mm);
   } else {
-    loss = ConfiguredLoss(options.lm, [&] {
+    auto robust_sigma = [&] {
       return RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads));
-    });
-    stage.loss = options.lm.loss;
+    };
+    if (!ls.is_final) {
+      loss = ConfiguredLoss(options.lm, robust_sigma);
+    } else if (options.lm.final_stage_loss == LossType::kHuber &&
+               options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
+               !obs.sensor_xz) {
+      loss = PerPointHuber(obs, options, ls.surface, threads, *cp, robust_sigma);
+    } else {
+      loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
+    }
+    stage.loss = ls.is_final ? options.lm.final_stage_loss : options.lm.loss;
     stage.loss_scale_mm = loss.scale;
+    stage.loss_detection_px = loss.detection_px;
+    stage.loss_floor_mm = loss.floor_mm;
   }
   std::unique_ptr<ceres::Problem> problem = cp->Build(
       ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form, ls.hold_hand_eye_rotation);

@@ -12,8 +12,8 @@
 //   blend    the smooth plate (model/plate.h) of each blend_schedule_mm width, wide to fine,
 //            every stage_profile_stride[k]-th profile, Huber loss (or none);
 //   final    the last blend stage: every profile, the configured residual form
-//            (final_stage_residual) and, with final_stage_gated, the squares that the
-//            paper's gate (eq. 17) accepts at its start.
+//            (final_stage_residual), Huber's loss (final_stage_loss) or, with
+//            final_stage_gated, the squares that the paper's gate (eq. 17) accepts at its start.
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
 // or fewer than min_stage_points points. After every blend stage the plate's whole-pitch
 // shifts are searched (solver/pitch_shift.h). A failed fit runs again from the automatic
@@ -55,6 +55,10 @@ class CalibrationProblem {
                                         int profile_stride = 1, bool extrinsics_only = false,
                                         ResidualForm form = ResidualForm::kHeight,
                                         bool hold_hand_eye_rotation = false);
+
+  // s_i = de/dv of every point at the current values (the detection form's scales,
+  // ProfileCost::DetectionScales; NaN where no root), in the order of obs_'s points.
+  std::vector<double> Slopes(const PlateSurface& surface) const;
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }

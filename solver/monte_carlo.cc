@@ -20,6 +20,11 @@ std::string MonteCarloOptions::Check() const {
   if (runs < 2) err << "runs must be >= 2; ";
   if (!(rotation_spread_deg >= 0.0) || !(translation_spread_mm >= 0.0))
     err << "spreads must be >= 0; ";
+  if (mode == MonteCarloMode::kStated &&
+      std::none_of(calibration.stated_u.begin(), calibration.stated_u.end(),
+                   [](double u) { return u > 0.0; })) {
+    err << "mode stated needs a fixed parameter with a stated uncertainty u; ";
+  }
   err << simulation.Check() << calibration.Check();
   return err.str();
 }
@@ -39,6 +44,19 @@ ParamVector HandEyeOffset(const MonteCarloOptions& o, int r) {
   return d;
 }
 
+// Run r's draws of the fixed values with a stated u: u_q z, z ~ N(0, 1) from (seed, r, q).
+ParamVector StatedDraw(const MonteCarloOptions& o, int r) {
+  ParamVector d{};
+  for (int q = 0; q < kNumParams; ++q) {
+    if (o.calibration.optimize[q] || !(o.calibration.stated_u[q] > 0.0)) continue;
+    std::seed_seq seq{static_cast<uint64_t>(o.simulation.seed), static_cast<uint64_t>(r),
+                      static_cast<uint64_t>(q)};
+    std::mt19937_64 rng(seq);
+    d[q] = o.calibration.stated_u[q] * std::normal_distribution<double>(0.0, 1.0)(rng);
+  }
+  return d;
+}
+
 }  // namespace
 
 MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
@@ -49,13 +67,16 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
   report.options = options;
   // The set-up with the first seed: mode starts calibrates it every run, mode noise in run 0.
   SimulationOutput first;
-  if (options.mode == MonteCarloMode::kStarts || options.calibration_from_simulation) {
+  const bool one_data_set =
+      options.mode == MonteCarloMode::kStarts || options.mode == MonteCarloMode::kStated;
+  if (one_data_set || options.calibration_from_simulation) {
     first = Simulate(options.simulation);
   }
   if (options.calibration_from_simulation) {
     const int threads = options.calibration.lm.threads;
     report.options.calibration = ConfigForSimulation(options.simulation, first.scans).options;
     report.options.calibration.lm.threads = threads;
+    report.options.calibration.stated_u = options.calibration.stated_u;
   }
   const MonteCarloOptions& o = report.options;
   for (int r = 0; r < o.runs; ++r) {
@@ -65,9 +86,11 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
     SimulationOptions so = o.simulation;
     CalibrationOptions co = o.calibration;
     co.lm.dev_every_iteration = false;
+    const ParamVector stated = StatedDraw(o, r);
+    for (int q = 0; q < kNumParams; ++q) co.values[q] += stated[q];
     if (o.mode == MonteCarloMode::kNoise) {
       so.seed = o.simulation.seed + static_cast<uint64_t>(r);
-    } else {
+    } else if (o.mode != MonteCarloMode::kStated) {
       const ParamVector d = HandEyeOffset(o, r);
       for (int i = 0; i < kNumParams; ++i) {
         co.values[i] += d[i];
@@ -79,8 +102,7 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
     run.seed = so.seed;
     run.truth = so.truth;
     const bool reuse_first =
-        o.mode == MonteCarloMode::kStarts ||
-        (o.mode == MonteCarloMode::kNoise && r == 0 && !first.scans.scans.empty());
+        one_data_set || (o.mode == MonteCarloMode::kNoise && r == 0 && !first.scans.scans.empty());
     const SimulationOutput local = reuse_first ? SimulationOutput() : Simulate(so);
     const ScanSet& scans = reuse_first ? first.scans : local.scans;
     const CalibrationResult result = Calibrate(scans, co);
@@ -89,12 +111,15 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
     run.dev_mm = result.dev_mm;
     const CovarianceEstimate& c = result.covariance;
     for (int i = 0; i < kNumParams; ++i) {
-      run.std_robot[i] = run.std_independent[i] = std::nan("");
+      run.std_robot[i] = run.std_independent[i] = run.std_stated[i] = std::nan("");
     }
     if (c.computed) {
       for (size_t a = 0; a < c.params.size(); ++a) {
         run.std_robot[c.params[a]] = c.StdAt(c.robot, a);
         run.std_independent[c.params[a]] = c.StdAt(c.independent, a);
+        run.std_stated[c.params[a]] = c.stated.rows() == static_cast<Eigen::Index>(c.params.size())
+                                          ? c.StdAt(c.stated, a)
+                                          : 0.0;
       }
     }
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -118,13 +143,14 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
   for (size_t a = 0; a < free.size(); ++a) {
     MonteCarloParameter p;
     p.param = free[a];
-    std::vector<double> sr, si;
+    std::vector<double> sr, si, ss_stated;
     int within = 0;
     for (const MonteCarloRun* run : ok) {
       p.mean += run->values[p.param] / n;
       mean_err[a] += error_of(*run, p.param) / n;
       sr.push_back(run->std_robot[p.param]);
       si.push_back(run->std_independent[p.param]);
+      ss_stated.push_back(run->std_stated[p.param]);
       if (std::abs(error_of(*run, p.param)) <= 3.0 * run->std_robot[p.param]) ++within;
     }
     double ss = 0.0;
@@ -135,6 +161,7 @@ MonteCarloReport RunMonteCarlo(const MonteCarloOptions& options,
     p.spread = n > 1 ? std::sqrt(ss / (n - 1)) : std::nan("");
     p.std_robot = Median(sr);
     p.std_independent = Median(si);
+    p.std_stated = Median(ss_stated);
     p.within_3_std = n > 0 ? within / n : std::nan("");
     p.mean_error = mean_err[a];
     report.parameters.push_back(p);

@@ -77,8 +77,8 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
       }
       Apply(plate_from_sensor, p, p);
       double dr_dd;
-      loss_.Apply(row.offset + row.factor * PlateDeviation(plate_, p, surface_), &residuals[i],
-                  &dr_dd);
+      loss_.AtSlope(row.slope).Apply(row.offset + row.factor * PlateDeviation(plate_, p, surface_),
+                                     &residuals[i], &dr_dd);
     }
     return true;
   }
@@ -118,7 +118,8 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
     Apply(Tv, psv, pr);
     const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), surface_);
     double dr_dd;
-    loss_.Apply(row.offset + row.factor * (ref.a - pr[2]), &residuals[i], &dr_dd);
+    loss_.AtSlope(row.slope).Apply(row.offset + row.factor * (ref.a - pr[2]), &residuals[i],
+                                   &dr_dd);
     // de/dP_R, scaled by dd/de (1, or s/e' in the detection form) and the loss' dr/dd.
     const double dr_de = dr_dd * row.factor;
     const double w[3] = {dr_de * ref.v[0], dr_de * ref.v[1], -dr_de};
@@ -162,6 +163,7 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
       FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
   if (!root.found) return row;
   row.v = root.v;
+  row.slope = scale_[i];
   row.factor = scale_[i] / root.slope;
   row.offset = scale_[i] * (v_[i] - root.v);
   return row;

@@ -14,7 +14,8 @@
 //   d_i = s_i (v_i - v^_i(p)) + (s_i / e'_i) e(p; u_i, v^_i)       (the second term is the
 //             last Newton correction, ~1e-11 mm, kept so that value and slope agree)
 //   dd_i/dp = (s_i / e'_i) de/dp at (u_i, v^_i),   e'_i = de/dv there     (implicit function)
-//   r_i = sign(d_i) sqrt(rho(d_i^2))
+//   r_i = sign(d_i) sqrt(rho_i(d_i^2))   (rho_i: the loss at point i's slope s_i: Huber's
+//             per-point scale, solver/point_loss.h)
 // d_i = s_i delta_i at the true parameters: linear in the detection noise delta_i, so the
 // estimating equation has zero mean and the estimate no errors-in-variables bias. s_i = e'
 // at the stage's start values (DetectionScales), fixed during the stage, makes d_i ~ e_i in
@@ -42,6 +43,7 @@
 
 #include <ceres/cost_function.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -92,6 +94,7 @@ class ProfileCost : public ceres::CostFunction {
     double v = 0.0;
     double offset = 0.0;
     double factor = 1.0;
+    double slope = std::nan("");  // s_i (detection form), for a standardized loss
   };
   DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
                    const Rigid3<double>& plate_from_sensor, int i) const;

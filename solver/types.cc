@@ -27,7 +27,8 @@ constexpr Named<CovarianceType> kCovarianceTypes[] = {
     {CovarianceType::kRobot, "robot"}, {CovarianceType::kIndependent, "independent"}};
 constexpr Named<MonteCarloMode> kMonteCarloModes[] = {{MonteCarloMode::kNoise, "noise"},
                                                       {MonteCarloMode::kStarts, "starts"},
-                                                      {MonteCarloMode::kHandEye, "hand-eye"}};
+                                                      {MonteCarloMode::kHandEye, "hand-eye"},
+                                                      {MonteCarloMode::kStated, "stated"}};
 constexpr Named<StartSource> kStartSources[] = {{StartSource::kGiven, "given"},
                                                 {StartSource::kAuto, "auto"}};
 

@@ -27,7 +27,7 @@ enum class LinearSolver { kDenseNormalCholesky, kDenseQr, kCgnr, kSparseNormalCh
 enum class CovarianceType { kRobot, kIndependent };
 
 // lpcal montecarlo --mode (solver/monte_carlo.h).
-enum class MonteCarloMode { kNoise, kStarts, kHandEye };
+enum class MonteCarloMode { kNoise, kStarts, kHandEye, kStated };
 
 // Where a pose's starting values come from: the configuration's numbers, or the data
 // ("value": "auto", solver/auto_start.h). The names are those of the result's record.

@@ -125,6 +125,58 @@ TEST(CalibrateTest, FarStartConvergesThroughCoarseStages) {
   EXPECT_LT(MaxAbs(r.values, so.truth, {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}), 0.015);
 }
 
+// A fixed cU with a stated u of 0.5 px (solver/covariance.h, "Stated uncertainties"): the std
+// it adds to each free parameter is the linearized response |S| u, checked against the full
+// nonlinear refits of the same scans with cU held u to either side (u != 1, so that u and
+// u^2 differ). Measured with lpcal
+// calibrate on the paper preset at 40 profiles: the central difference and |S| agree to 0.1 %
+// for the four parameters cU moves (X_SZ 0.068 mm, Y_SZ 0.066 mm, RX_SZ 0.037 deg, RX_BR 0.033
+// deg per px); 5 % leaves room for the fits' own convergence (function tolerance 1e-9) and
+// is far below a wrong sign, factor or column (which moves the figure by its whole size).
+TEST(CalibrateTest, StatedUncertaintyOfFixedCuIsTheRefitsResponse) {
+  SimulationOptions so = SmallSimulation("detection-only", 20);
+  so.seed = 3;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  HoldFixedAtTruth(so.truth, &o);
+  o.lm.dev_every_iteration = false;
+  o.stated_u[kCU] = 0.5;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  ASSERT_TRUE(r.converged);
+  const CovarianceEstimate& c = r.covariance;
+  ASSERT_EQ(c.stated.rows(), static_cast<Eigen::Index>(c.params.size()));
+  CalibrationOptions up = o, down = o;
+  up.stated_u[kCU] = down.stated_u[kCU] = 0.0;
+  up.values[kCU] += 0.5;
+  down.values[kCU] -= 0.5;
+  const CalibrationResult ru = lpcal::Calibrate(sim.scans, up);
+  const CalibrationResult rd = lpcal::Calibrate(sim.scans, down);
+  ASSERT_TRUE(ru.converged && rd.converged);
+  int checked = 0;
+  for (size_t a = 0; a < c.params.size(); ++a) {
+    const int i = c.params[a];
+    const double linear = c.StdAt(c.stated, a);
+    const double refit = std::abs(ru.values[i] - rd.values[i]) / 2.0;
+    if (linear < 0.05 * c.Std(i)) continue;  // cU barely moves it: convergence noise only
+    ++checked;
+    EXPECT_NEAR(linear, refit, 0.05 * refit) << ParamName(i);
+    // And it is in the reported std: var = var(without u) + var(stated).
+    EXPECT_GT(c.Std(i), linear) << ParamName(i);
+  }
+  EXPECT_GE(checked, 3);  // cU's weak direction: the hand-eye translations, RX_SZ, RX_BR
+  // Without the stated u the std is the fit's alone: the stated part comes on top of it.
+  CalibrationOptions exact = o;
+  exact.stated_u[kCU] = 0.0;
+  const CalibrationResult plain = lpcal::Calibrate(sim.scans, exact);
+  for (size_t a = 0; a < c.params.size(); ++a) {
+    const double s0 = plain.covariance.StdAt(plain.covariance.robot, a);
+    const double st = c.StdAt(c.stated, a);
+    // The same fit (u does not enter the solve): equal up to rounding, 1e-9.
+    EXPECT_NEAR(c.StdAt(c.robot, a), std::sqrt(s0 * s0 + st * st), 1e-9 * c.StdAt(c.robot, a))
+        << ParamName(c.params[a]);
+  }
+}
+
 // The paper's robot error: the fit absorbs per-scan errors, so its DEV is below the truth's.
 TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
   const SimRun r = CalibrateSim("paper", 30, 3);

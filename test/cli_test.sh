@@ -243,7 +243,33 @@ expect_exit 0 "montecarlo" "$LPCAL" montecarlo --mode noise --preset detection-o
 grep -q '"format": "lpcal-montecarlo/1"' "$WORK/mc.json" || fail "montecarlo format"
 grep -q "2 of 2 runs converged" "$WORK/out" || fail "montecarlo runs"
 expect_exit 2 "montecarlo mode" "$LPCAL" montecarlo --mode sideways --out "$WORK/mc2.json"
-expect_msg '--mode must be "noise", "starts" or "hand-eye" (is "sideways")' "montecarlo mode"
+expect_msg '--mode must be "noise", "starts", "hand-eye" or "stated" (is "sideways")' "montecarlo mode"
+expect_exit 0 "montecarlo stated" "$LPCAL" montecarlo --mode stated --u cU=1 --preset detection-only \
+  --profiles 5 --runs 2 --out "$WORK/mc3.json"
+grep -q "std stated" "$WORK/out" || fail "montecarlo stated: no std stated column"
+grep -q '"std_stated"' "$WORK/mc3.json" || fail "montecarlo stated: no std_stated"
+expect_exit 2 "montecarlo stated without u" "$LPCAL" montecarlo --mode stated --out "$WORK/mc4.json"
+expect_msg "mode stated needs a fixed parameter with a stated uncertainty u" "montecarlo stated without u"
+expect_exit 2 "montecarlo bad u" "$LPCAL" montecarlo --u cX=1 --out "$WORK/mc4.json"
+expect_msg '"cX=1" is not NAME=U' "montecarlo bad u"
+
+# cU, cV left out take the scans' image centre, ((659 - 1) / 2, (494 - 1) / 2); init-config
+# leaves them out.
+! grep -q '"cU"' "$WORK/init.json" || fail "init-config states cU"
+sed -e '/"cU": {/,/}/d' -e '/"cV": {/,/}/d' "$WORK/config.json" > "$WORK/no-cu.json"
+! grep -q '"cV"' "$WORK/no-cu.json" || fail "no-cu config not made"
+expect_exit 0 "calibrate image centre" "$LPCAL" calibrate --scans "$WORK/scans.json" \
+  --config "$WORK/no-cu.json" --out "$WORK/result-nocu.json"
+expect_exit 0 "compare image centre" "$LPCAL" compare --result "$WORK/result-nocu.json" \
+  --reference "$WORK/truth.json"
+awk '$1 == "cU" && $3 == "329.000000" { a++ } $1 == "cV" && $3 == "246.500000" { a++ }
+     END { exit !(a == 2) }' "$WORK/out" || { cat "$WORK/out"; fail "cU, cV not at the image centre"; }
+# "u" beside the fixed cU: counted in the std (std_stated) and in the GUM budget's stated row.
+sed '/"cU": {/a\      "u": 1.0,' "$WORK/config.json" > "$WORK/u.json"
+expect_exit 0 "calibrate stated u" "$LPCAL" calibrate --scans "$WORK/scans.json" \
+  --config "$WORK/u.json" --out "$WORK/result-u.json"
+grep -q '"std_stated"' "$WORK/result-u.json" || fail "stated u: no std_stated"
+grep -q '"stated": {' "$WORK/result-u.json" || fail "stated u: no GUM stated row"
 
 # report: the HTML page from a result and its scans (report_test.sh renders it in Chromium).
 expect_exit 0 "report" "$LPCAL" report --result "$WORK/result.json" --scans "$WORK/scans.json" \

@@ -142,6 +142,62 @@ Refits Refit(const Eigen::MatrixXd& A, const std::vector<int>& free, int draws,
 // Clustered errors: the robot estimate matches the spread of 2000 least-squares fits of
 // re-drawn data (each std to 6 %: 2000 draws give a std's std of 1.6 %), while the
 // independent estimate is far too small.
+// A fixed parameter's stated u, by hand: y_i = x_f + i x_q (i = 1, 2, 3), x_f free (f),
+// x_q fixed (cU) with u_q = 0.5. The fit is x_f = mean(y - i x_q), so dx_f/dx_q = -mean(i)
+// = -2 and the stated variance of x_f is (2 * 0.5)^2 = 1, added to both estimates.
+TEST(CovarianceTest, StatedUncertaintyByHand) {
+  InformationSums s;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, P);
+  A.col(kF) << 1, 1, 1;
+  A.col(kCU) << 1, 2, 3;
+  s.H = A.transpose() * A;
+  s.B = Eigen::MatrixXd::Zero(P, P);
+  s.sum_sq = 0.02;
+  s.points = 3;
+  ParamVector u{};
+  u[kCU] = 0.5;
+  UncertaintyOptions o;
+  const CovarianceEstimate without = CovarianceFromInformation(s, Flags({kF}), ParamVector{}, o);
+  const CovarianceEstimate with = CovarianceFromInformation(s, Flags({kF}), ParamVector{}, o, u);
+  ASSERT_TRUE(with.computed);
+  ASSERT_EQ(with.stated.rows(), 1);
+  // Rounding only: the numbers are small integers and their ratios.
+  EXPECT_NEAR(with.stated_sensitivity(0, kCU), -2.0, 1e-12);
+  EXPECT_NEAR(with.stated(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(with.independent(0, 0), without.independent(0, 0) + 1.0, 1e-12);
+  EXPECT_NEAR(with.robot(0, 0), without.robot(0, 0) + 1.0, 1e-12);
+  EXPECT_EQ(without.stated.size(), 0);
+}
+
+// The same on a random model of several free and fixed columns, against the least-squares
+// refit of the data moved by a change dq of the fixed values: dp = S dq exactly (linear).
+TEST(CovarianceTest, StatedSensitivityIsTheRefitsResponse) {
+  const std::vector<int> free = {kF, kAlpha, kL, kXSZ};
+  const LinearModel m = MakeModel(6, 20, {kF, kAlpha, kL, kXSZ, kCU, kCV}, 11);
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::VectorXd y(m.A.rows());
+  for (int i = 0; i < y.size(); ++i) y[i] = n01(rng);
+  ParamVector u{};
+  u[kCU] = 1.0;
+  u[kCV] = 0.3;
+  InformationSums s = Sums(m, y, Eigen::VectorXd::Zero(6));
+  const CovarianceEstimate c =
+      CovarianceFromInformation(s, Flags(free), ParamVector{}, UncertaintyOptions(), u);
+  ASSERT_EQ(c.stated_sensitivity.cols(), P);
+  Eigen::MatrixXd Af(m.A.rows(), free.size());
+  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
+  for (int q : {kCU, kCV}) {
+    // y = A_f p + A_q q: a change dq of the held value leaves y - A_q dq for p to fit.
+    const Eigen::VectorXd p0 = Af.colPivHouseholderQr().solve(y);
+    const Eigen::VectorXd p1 = Af.colPivHouseholderQr().solve(y - m.A.col(q) * 1.0);
+    for (size_t a = 0; a < free.size(); ++a) {
+      // Both solves are backward stable on a well-conditioned 120 x 4 system: 1e-9.
+      EXPECT_NEAR(c.stated_sensitivity(a, q), p1[a] - p0[a], 1e-9) << ParamName(free[a]);
+    }
+  }
+}
+
 TEST(CovarianceTest, ClusteredErrorsMatchMonteCarlo) {
   const std::vector<int> free = {0, 3, 12, 20};
   const LinearModel m = MakeModel(15, 40, free, 3);
@@ -168,6 +224,83 @@ TEST(CovarianceTest, ClusteredErrorsMatchMonteCarlo) {
     const double mc = fits.spread[a];
     EXPECT_NEAR(std::sqrt(c.robot(a, a)) / mc, 1.0, 0.06) << "parameter column " << free[a];
     EXPECT_LT(std::sqrt(c.independent(a, a)) / mc, 0.6) << "parameter column " << free[a];
+  }
+}
+
+// Huber's pulled points (the header's H^+ O H^+): y = A x + eps, sigma 0.05, and every 10th
+// row a gross outlier 50 sigma off with a random sign, fitted by Huber with c = 3 sigma
+// (iteratively reweighted least squares here, independent of lpcal's solver). The estimate
+// from one realization's fit (H over the rows with |r| <= c, O = c^2 sum over the others)
+// matches the spread of 2000 re-drawn fits (6 %, as above), while without O it is far too
+// small: each outlier pulls with c, as much noise again as the inliers' (measured: 0.97-1.01
+// of the spread with O, 0.63-0.71 without).
+TEST(CovarianceTest, HuberPulledPointsMatchMonteCarlo) {
+  const std::vector<int> free = {0, 3, 12, 20};
+  const LinearModel m = MakeModel(15, 40, free, 7);
+  const int N = static_cast<int>(m.A.rows());
+  Eigen::MatrixXd Af(N, free.size());
+  for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
+  const double sigma = 0.05, c = 3.0 * sigma;
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  auto huber_fit = [&](const Eigen::VectorXd& y) {
+    Eigen::VectorXd x = Af.colPivHouseholderQr().solve(y);
+    for (int it = 0; it < 200; ++it) {
+      const Eigen::VectorXd r = y - Af * x;
+      Eigen::VectorXd w(N);
+      for (int i = 0; i < N; ++i) w[i] = std::abs(r[i]) <= c ? 1.0 : c / std::abs(r[i]);
+      const Eigen::MatrixXd AtW = Af.transpose() * w.asDiagonal();
+      const Eigen::VectorXd next = (AtW * Af).ldlt().solve(AtW * y);
+      const double step = (next - x).norm();
+      x = next;
+      if (step < 1e-14) break;
+    }
+    return x;
+  };
+  const int draws = 2000;
+  Eigen::MatrixXd xs(draws, free.size());
+  Eigen::VectorXd first_r;
+  for (int d = 0; d < draws; ++d) {
+    Eigen::VectorXd y(N);
+    for (int i = 0; i < N; ++i) {
+      y[i] = sigma * n01(rng);
+      if (i % 10 == 0) y[i] += (n01(rng) < 0.0 ? -50.0 : 50.0) * sigma;
+    }
+    const Eigen::VectorXd x = huber_fit(y);
+    xs.row(d) = x.transpose();
+    if (d == 0) first_r = y - Af * x;
+  }
+  InformationSums sums;
+  sums.H = Eigen::MatrixXd::Zero(P, P);
+  sums.B = Eigen::MatrixXd::Zero(P, P);
+  sums.O = Eigen::MatrixXd::Zero(P, P);
+  for (int i = 0; i < N; ++i) {
+    const Eigen::VectorXd a = m.A.row(i).transpose();
+    if (std::abs(first_r[i]) <= c) {
+      sums.H += a * a.transpose();
+      sums.sum_sq += first_r[i] * first_r[i];
+      ++sums.points;
+    } else {
+      sums.O += c * c * a * a.transpose();
+      ++sums.pulled;
+    }
+  }
+  EXPECT_GE(sums.pulled, static_cast<size_t>(N / 10));  // the outliers, and a few tails
+  UncertaintyOptions o;
+  o.u_robot_mm = o.u_robot_deg = o.u_jitter_mm = 0.0;
+  const CovarianceEstimate with = CovarianceFromInformation(sums, Flags(free), Ones(), o);
+  InformationSums no_pull = sums;
+  no_pull.O = Eigen::MatrixXd();
+  no_pull.pulled = 0;
+  const CovarianceEstimate without = CovarianceFromInformation(no_pull, Flags(free), Ones(), o);
+  ASSERT_TRUE(with.computed && without.computed);
+  EXPECT_EQ(with.points_pulled, sums.pulled);
+  const Eigen::RowVectorXd mean = xs.colwise().mean();
+  for (size_t a = 0; a < free.size(); ++a) {
+    const double mc = std::sqrt((xs.col(a).array() - mean[a]).square().sum() / (draws - 1));
+    EXPECT_NEAR(std::sqrt(with.independent(a, a)) / mc, 1.0, 0.06) << free[a];
+    EXPECT_NEAR(std::sqrt(with.robot(a, a)) / mc, 1.0, 0.06) << free[a];
+    EXPECT_LT(std::sqrt(without.independent(a, a)) / mc, 0.85) << free[a];
   }
 }
 
@@ -217,6 +350,7 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
   const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 6));
   CalibrationOptions o;
   o.lm.dev_every_iteration = false;
+  o.lm.final_stage_gated = true;  // Ceres' covariance is that of the squares the gate accepts
   HoldFixedAtTruth(PaperTruth(), &o);
   const CalibrationResult r = Calibrate(sim.scans, o);
   ASSERT_TRUE(r.covariance.computed);

@@ -174,5 +174,57 @@ TEST(GumBudgetTest, CombinationByHand) {
   EXPECT_NEAR(std::abs(g.c_v[2]), 0.44, 0.05);
 }
 
+// The stated line (a fixed cU with u 1 px): the point's total derivative with respect to cU,
+// directly and through the fit's response S (here f moves by 2e-3 mm per px of cU), both
+// derivatives by central differences of the chain; the stated share of C (S u^2 S^T) is
+// taken out of the transformation term, which keeps only its own 1e-4 mm^2.
+TEST(GumBudgetTest, StatedLineByHand) {
+  Fixture fx;
+  UncertaintyOptions& u = fx.options.uncertainty;
+  u.u_robot_mm = u.u_robot_deg = u.u_jitter_mm = u.u_u_px = 0.0;
+  u.u_v_px = 0.0;
+  fx.options.stated_u[kCU] = 1.0;
+  const double k = 2e-3;  // df / dcU, mm per px
+  CovarianceEstimate c = OnlyF(1e-4 + k * k);
+  c.stated = Eigen::MatrixXd::Constant(1, 1, k * k);
+  c.stated_sensitivity = Eigen::MatrixXd::Zero(1, kNumParams);
+  c.stated_sensitivity(0, kCU) = k;
+  const ParamVector p = PaperTruth();
+  const GumBudget g =
+      ComputeGumBudget(fx.sim.scans, fx.obs, p, c, fx.options, -1, 50.0, std::nan(""));
+  ASSERT_TRUE(g.computed);
+  const Rigid3<double>& base_from_flange = fx.sim.scans.scans[g.scan].base_from_flange[g.profile];
+  auto point = [&](const ParamVector& q) {
+    std::array<double, 3> out;
+    PlatePointFromPixel(q.data() + kIntrinsicOffset, q.data() + kHandEyeOffset,
+                        q.data() + kPlateOffset, base_from_flange, g.u_px, g.v_px, out.data());
+    return out;
+  };
+  const double hf = 1e-6, hc = 1e-4;
+  ParamVector f_up = p, f_down = p, c_up = p, c_down = p;
+  f_up[kF] += hf;
+  f_down[kF] -= hf;
+  c_up[kCU] += hc;
+  c_down[kCU] -= hc;
+  const auto fp = point(f_up), fm = point(f_down), cp = point(c_up), cm = point(c_down);
+  double sum_st = 0.0, sum_tp = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double cf = (fp[a] - fm[a]) / (2 * hf);
+    const double ccu = (cp[a] - cm[a]) / (2 * hc);
+    const double st2 = std::pow(ccu + cf * k, 2);  // u_cU = 1 px
+    const double tp2 = 1e-4 * cf * cf;
+    // Central differences: 1e-6 relative and 1e-8 mm absolute as in CombinationByHand.
+    EXPECT_NEAR(g.stated[a], std::sqrt(st2), 1e-6 * std::sqrt(st2) + 1e-8) << a;
+    EXPECT_NEAR(g.transformation[a], std::sqrt(tp2), 1e-6 * std::sqrt(tp2) + 1e-8) << a;
+    EXPECT_NEAR(g.combined[a], std::sqrt(st2 + tp2), 1e-6 * std::sqrt(st2 + tp2) + 1e-8) << a;
+    sum_st += st2;
+    sum_tp += tp2;
+  }
+  EXPECT_NEAR(g.stated[3], std::sqrt(sum_st), 1e-6 * std::sqrt(sum_st));
+  // cU moves the point along the line by ~0.09 mm/px (docs/model.md); the fit's response
+  // through f must not be all of it, else the test would not see the direct term.
+  EXPECT_GT(sum_st, 1e-4);
+}
+
 }  // namespace
 }  // namespace lpcal

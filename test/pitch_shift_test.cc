@@ -128,29 +128,41 @@ TEST(PitchShiftTest, TheTwinNearestTheStartIsKept) {
 
 // Issue 13: a start three pitches over ends at the truth (or exits 1 with the reason), never
 // converged at the wrong place. Table A1 intrinsics and hand-eye, the plate 75 mm over along
-// Y_R: the search after the first blend stage moves it back and the fit converges within the
-// bounds of calibrate_test's DetectionOnlyRecoversTruth (at 16 instead of 40 profiles: 2x).
+// Y_R, converging within the bounds of calibrate_test's DetectionOnlyRecoversTruth (at 16
+// instead of 40 profiles: 2x). With the gated final stage the search after it moves the plate
+// back (the gate lets the final stage fit the points it accepts, DEV 0.54 -> 0.08 mm, and the
+// shift then stands out). With Huber's final stage (the default; its c capped at the gate's
+// 1 mm) the plan ends in place at DEV 0.55 mm, a bad failure, and the automatic start's try
+// is kept (solver/start_attempts.h): measured with this test's data.
 TEST(PitchShiftTest, ACalibrationStartedThreePitchesOverEndsAtTheTruth) {
   const Sim& sim = DetectionOnly();
-  CalibrationOptions o;
-  HoldFixedAtTruth(PaperTruth(), &o);
-  o.lm.dev_every_iteration = false;
-  o.uncertainty.enabled = false;
-  const ParamVector start = ShiftPlateByPitches(PaperTruth(), o.plate, 0, 3);
-  for (int i = kXBR; i < kNumParams; ++i) o.values[i] = start[i];
-  const CalibrationResult r = Calibrate(sim.out.scans, o);
-  ASSERT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
-  bool moved_back = false;
-  for (const ShiftSearchRecord& s : r.shift_searches) {
-    moved_back |= s.applied && s.shift_x == 0 && s.shift_y == -3;
-  }
-  EXPECT_TRUE(moved_back);
-  const ParamVector& t = PaperTruth();
-  for (int i : {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}) {
-    EXPECT_LT(std::abs(r.values[i] - t[i]), 0.06) << ParamName(i);  // mm
-  }
-  for (int i : {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}) {
-    EXPECT_LT(std::abs(r.values[i] - t[i]), 0.03) << ParamName(i);  // deg
+  for (const bool gated : {true, false}) {
+    CalibrationOptions o;
+    HoldFixedAtTruth(PaperTruth(), &o);
+    o.lm.dev_every_iteration = false;
+    o.lm.final_stage_gated = gated;
+    o.uncertainty.enabled = false;
+    const ParamVector start = ShiftPlateByPitches(PaperTruth(), o.plate, 0, 3);
+    for (int i = kXBR; i < kNumParams; ++i) o.values[i] = start[i];
+    const CalibrationResult r = Calibrate(sim.out.scans, o);
+    ASSERT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+    bool moved_back = false;
+    for (const ShiftSearchRecord& s : r.shift_searches) {
+      moved_back |= s.applied && s.shift_x == 0 && s.shift_y == -3;
+    }
+    if (gated) {
+      EXPECT_TRUE(moved_back);
+      EXPECT_EQ(r.KeptAttempt(), "plan");
+    } else {
+      EXPECT_TRUE(moved_back || r.KeptAttempt() == "automatic start") << r.KeptAttempt();
+    }
+    const ParamVector& t = PaperTruth();
+    for (int i : {kXSZ, kYSZ, kZSZ, kXBR, kYBR, kZBR}) {
+      EXPECT_LT(std::abs(r.values[i] - t[i]), 0.06) << ParamName(i) << " gated " << gated;  // mm
+    }
+    for (int i : {kRXSZ, kRYSZ, kRZSZ, kRXBR, kRYBR, kRZBR}) {
+      EXPECT_LT(std::abs(r.values[i] - t[i]), 0.03) << ParamName(i) << " gated " << gated;  // deg
+    }
   }
 }
 

@@ -3,6 +3,8 @@
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
@@ -151,6 +153,47 @@ TEST(PointLossTest, HandComputed) {
   PointLoss::Cauchy(0.5).Apply(0.0, &r, &d);
   EXPECT_EQ(r, 0.0);
   EXPECT_EQ(d, 1.0);
+}
+
+// Huber's per-point scale (solver/point_loss.h): c_i = sqrt((k sigma_v s_i)^2 + (k tau)^2) by
+// hand, and tau recovered from residuals built to have it: e_i = sigma_i z_i with z_i the
+// Gaussian quantiles at (j + 0.5) / n (no sampling noise), s_i spread over 0.3-0.8 mm/px as
+// between flats and walls, sigma_v 0.1 px.
+TEST(PointLossTest, PerPointHuberScale) {
+  const PointLoss l = PointLoss::Huber(0.5, 0.3, 0.4, 0.0);  // k sigma_v 0.3 px, k tau 0.4 mm
+  EXPECT_NEAR(l.AtSlope(1.0).scale, 0.5, 1e-15);             // sqrt(0.09 + 0.16)
+  EXPECT_NEAR(l.AtSlope(-1.0).scale, 0.5, 1e-15);
+  EXPECT_NEAR(l.AtSlope(0.0).scale, 0.4, 1e-15);
+  EXPECT_EQ(l.AtSlope(std::nan("")).scale, 0.5);  // no slope: c
+  const PointLoss capped = PointLoss::Huber(0.5, 0.3, 0.4, 0.45);
+  EXPECT_EQ(capped.scale, 0.45);
+  EXPECT_EQ(capped.AtSlope(1.0).scale, 0.45);
+  EXPECT_NEAR(capped.AtSlope(0.0).scale, 0.4, 1e-15);
+  EXPECT_EQ(PointLoss::Huber(0.5).AtSlope(2.0).scale, 0.5);  // one c for every point
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> slope(0.3, 0.8);
+  const int n = 20001;
+  std::vector<double> quantile(n);
+  for (int j = 0; j < n; ++j) {  // Gaussian quantiles by bisection on erfc
+    const double p = (j + 0.5) / n;
+    double lo = -10.0, hi = 10.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+    }
+    quantile[j] = 0.5 * (lo + hi);
+  }
+  std::shuffle(quantile.begin(), quantile.end(), rng);
+  for (double tau : {0.0, 0.02, 0.1}) {
+    std::vector<double> e(n), s(n);
+    for (int i = 0; i < n; ++i) {
+      s[i] = slope(rng);
+      e[i] = std::hypot(0.1 * s[i], tau) * quantile[i];
+    }
+    // The median of a finite set of exact quantiles, shuffled against the slopes: tau to 2 %
+    // of the noise's own scale (0.05 mm), far finer than the factor 3 the loss puts on it.
+    EXPECT_NEAR(ResidualFloor(e, s, 0.1), tau, 0.02 * std::hypot(0.05, tau)) << tau;
+  }
 }
 
 // With a Huber loss the block's residuals are r(e_i) and the Jacobian is dr/de * de/dp,

@@ -55,15 +55,6 @@ int RunSingle(const ScanSet& scans, const CalibrationOptions& options, double re
   return r.converged ? 0 : 1;
 }
 
-// The items of a comma-separated flag value, in order.
-std::vector<std::string> CommaItems(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
-
 // --basin: seeded far starts around the truth (solver/basin_benchmark.h).
 int RunBasin(const ScanSet& scans, const CalibrationOptions& options, const ParamVector& truth,
              const BasinOptions& basin) {

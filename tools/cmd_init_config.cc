@@ -39,11 +39,17 @@ int RunInitConfig(int argc, char** argv) {
   if (auto_start == "plate" || auto_start == "both") options.plate_start = StartSource::kAuto;
   // Written as held, so that the file says so (solver/data_checks.h, AdaptToPointForm).
   AdaptToPointForm(points, &options);
+  // The principal point left out: it takes the scans' image centre (AdaptToScans).
+  if (points == PointForm::kImageV)
+    options.value_left_out[kCU] = options.value_left_out[kCV] = true;
   WriteConfigFile(options,
                   points == PointForm::kSensorXz
                       ? "for sensor_xz scans: the camera's parameters f ... dV do not apply and "
                         "are held; free sx and sz to check the sensor's factory scale"
-                      : "",
+                      : "cU and cV are left out: they take the scans' image centre, ((width - 1) "
+                        "/ 2, (height - 1) / 2) with pixel centres at integers, held fixed; add "
+                        "them (\"cU\": {\"value\": ..., \"optimize\": false, \"u\": ...}) to "
+                        "state your sensor's principal point and its uncertainty",
                   out);
   std::printf("wrote %s\n", out.c_str());
   return 0;

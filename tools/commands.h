@@ -56,6 +56,9 @@ void PrintRobotFrames(std::FILE* out, const RobotFrames& frames);
 // Per-iteration progress line on stderr.
 void PrintProgress(const IterationRecord& r);
 
+// The items of a comma-separated flag value, in order ("" -> none).
+std::vector<std::string> CommaItems(const std::string& list);
+
 // "1,2.5,-3" -> {1, 2.5, -3} (throws UsageError naming `flag`).
 std::vector<double> ParseNumberList(const std::string& text, const std::string& flag);
 

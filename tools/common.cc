@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <utility>
 
 #include "io/atomic_file.h"
@@ -88,6 +89,14 @@ void PrintProgress(const IterationRecord& r) {
   if (std::isfinite(r.dev_mm)) std::snprintf(dev, sizeof(dev), "%.5f mm", r.dev_mm);
   std::fprintf(stderr, "stage %d/%d  %s  iter %3d  cost %.6e  DEV %s  %.1f s\n", r.stage + 1,
                r.stages, surface, r.iteration, r.cost, dev, r.seconds);
+}
+
+std::vector<std::string> CommaItems(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
 }
 
 std::vector<double> ParseNumberList(const std::string& text, const std::string& flag) {
