@@ -265,6 +265,8 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadNumber("u_robot_mm", &u.u_robot_mm);
     s.ReadNumber("u_robot_deg", &u.u_robot_deg);
     s.ReadNumber("u_jitter_mm", &u.u_jitter_mm);
+    s.ReadNumber("u_plate_pitch_mm", &u.u_plate_pitch_mm);
+    s.ReadNumber("u_plate_depth_mm", &u.u_plate_depth_mm);
     s.ReadNumber("svd_threshold", &u.svd_threshold);
     s.ReadNumber("weak_threshold", &u.weak_threshold);
     s.ReadNumber("correlation_threshold", &u.correlation_threshold);
@@ -454,6 +456,8 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                       {"u_robot_mm", u.u_robot_mm},
                       {"u_robot_deg", u.u_robot_deg},
                       {"u_jitter_mm", u.u_jitter_mm},
+                      {"u_plate_pitch_mm", u.u_plate_pitch_mm},
+                      {"u_plate_depth_mm", u.u_plate_depth_mm},
                       {"svd_threshold", u.svd_threshold},
                       {"weak_threshold", u.weak_threshold},
                       {"correlation_threshold", u.correlation_threshold},

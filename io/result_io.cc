@@ -76,8 +76,7 @@ ojson Matrix(const Eigen::MatrixXd& m) {
 }
 
 // docs/formats.md, "uncertainty".
-ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o,
-                      const ParamVector& stated) {
+ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
   const CovarianceEstimate& c = r.covariance;
   ojson j;
   j["computed"] = c.computed;
@@ -113,8 +112,9 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o,
     // The fixed parameters' stated u (type B) and each free parameter's std from them alone
     // (included in std_independent and std_robot: solver/covariance.h).
     ojson stated_u = ojson::object(), std_stated = ojson::object();
-    for (int q = 0; q < kNumParams; ++q) {
-      if (stated[q] > 0.0) stated_u[ParamName(q)] = stated[q];
+    for (Eigen::Index q = 0; q < c.stated_u.size(); ++q) {
+      if (!(c.stated_u[q] > 0.0)) continue;
+      stated_u[q < kNumParams ? ParamName(q) : PlateToleranceName(q - kNumParams)] = c.stated_u[q];
     }
     for (size_t a = 0; a < c.params.size(); ++a) {
       std_stated[ParamName(c.params[a])] = NumberOrNull(c.StdAt(c.stated, a));
@@ -293,7 +293,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                        {"evaluations", h.evaluations}});
   }
   j["history"] = history;
-  j["uncertainty"] = UncertaintyJson(r, options.uncertainty, options.stated_u);
+  j["uncertainty"] = UncertaintyJson(r, options.uncertainty);
   j["gum_budget"] = GumJson(r.gum);
   j["robot_frames"] = RobotFramesJson(r.values, r.covariance, provenance.pose_convention);
   j["configuration"] = ConfigToJson(options);

@@ -180,6 +180,11 @@ struct UncertaintyOptions {
   double u_robot_mm = 0.1;
   double u_robot_deg = 0.01;
   double u_jitter_mm = 0.02;
+  // The plate's manufacturing tolerances (standard uncertainties, type B; 0: exact): of the
+  // groove pitch D (groove k at k D lies k u off) and of the grooves' depth (H and HC alike:
+  // one cutter depth). Counted like a fixed parameter's stated u (solver/covariance.h).
+  double u_plate_pitch_mm = 0.0;
+  double u_plate_depth_mm = 0.0;
   // Singular values of the Jacobian with unit columns (solver/covariance.h) below
   // svd_threshold times the largest are treated as zero in the pseudo-inverse (their
   // directions reported as unobservable); below weak_threshold times the largest a direction

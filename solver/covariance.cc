@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -42,6 +43,7 @@ struct ScanSums {
   double s2 = 0.0;                                    // sum s_i^2
   double g2 = 0.0;                                    // sum |g|^2 (the jitter's trace)
   Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);    // sum over pulled points psi^2 a a^T
+  Eigen::MatrixXd Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);  // sum a dr/dg
   double sum_sq = 0.0;
   size_t points = 0;
   size_t pulled = 0;
@@ -50,7 +52,7 @@ struct ScanSums {
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
                     const ParamVector& values, const PlateGeometry& plate,
                     const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
-                    ScanSums* out) {
+                    const std::array<bool, kNumPlateTolerances>& tolerances, ScanSums* out) {
   const double* intr = values.data() + kIntrinsicOffset;
   const double* he = values.data() + kHandEyeOffset;
   const double* pl = values.data() + kPlateOffset;
@@ -78,6 +80,20 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     j2.resize(n, kPoseSize);
     double* jacobians[3] = {j0.data(), j1.data(), j2.data()};
     CHECK(cost.Evaluate(parameters, r.data(), jacobians));
+    // dr/dg of the stated plate tolerances, by central differences (same scales s_i).
+    std::array<std::vector<double>, kNumPlateTolerances> dr_dg;
+    for (int g = 0; g < kNumPlateTolerances; ++g) {
+      if (!tolerances[g]) continue;
+      std::vector<double> up(n), down(n);
+      for (const auto& [sign, out_r] : {std::pair{1.0, &up}, std::pair{-1.0, &down}}) {
+        const std::unique_ptr<ProfileCost> moved(
+            ProfileCost::Of(obs, po, PlateWithTolerance(plate, g, sign * kPlateStepMm), surface,
+                            PointLoss::Squared(), detection ? scales.data() : nullptr));
+        CHECK(moved->Evaluate(parameters, out_r->data(), nullptr));
+      }
+      dr_dg[g].resize(n);
+      for (int i = 0; i < n; ++i) dr_dg[g][i] = (up[i] - down[i]) / (2.0 * kPlateStepMm);
+    }
     const Rigid3<double> base_from_sensor = Compose(po.base_from_flange, flange_from_sensor);
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(P, 3);  // J^T G_j
     accepted.resize(n, P);
@@ -111,6 +127,9 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       Eigen::Matrix<double, 6, 1> eta;
       eta << g, l.cross(g);
       out->H.noalias() += a * a.transpose();
+      for (int g = 0; g < kNumPlateTolerances; ++g) {
+        if (tolerances[g] && std::isfinite(dr_dg[g][i])) out->Hg.col(g) += a * dr_dg[g][i];
+      }
       accepted.row(rows++) = a.transpose();
       if (std::isfinite(scales[i])) {  // no root (an outlier within the gate): no weight
         const double s2 = scales[i] * scales[i];
@@ -136,6 +155,8 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
                                       const PointLoss& loss, ResidualForm form,
                                       const UncertaintyOptions& options, int threads) {
   CHECK(loss.kind != PointLoss::Kind::kCauchy) << "no final-stage covariance under Cauchy";
+  const std::array<bool, kNumPlateTolerances> tolerances = {options.u_plate_pitch_mm > 0.0,
+                                                            options.u_plate_depth_mm > 0.0};
   int n_scans = 0;
   for (const ProfileObservation& po : obs.profiles) n_scans = std::max(n_scans, po.scan + 1);
   std::vector<std::vector<size_t>> by_scan(n_scans);
@@ -143,7 +164,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   std::vector<ScanSums> per_scan(n_scans);
   ParallelFor(n_scans, threads, [&](size_t begin, size_t end) {
     for (size_t s = begin; s < end; ++s) {
-      AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, &per_scan[s]);
+      AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances, &per_scan[s]);
     }
   });
   const double ut2 = options.u_robot_mm * options.u_robot_mm;
@@ -158,6 +179,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.Hs = Eigen::MatrixXd::Zero(P, P);
   sums.R = Eigen::MatrixXd::Zero(P, P);
   sums.O = Eigen::MatrixXd::Zero(P, P);
+  if (tolerances[0] || tolerances[1]) sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
   for (const ScanSums& s : per_scan) {  // in scan order: the same sums on any thread count
     sums.H += s.H;
     AppendRows(s.R, &sums.R);
@@ -168,6 +190,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
     sums.sum_sq += s.sum_sq;
     sums.points += s.points;
     sums.O += s.O;
+    if (sums.Hg.size() > 0) sums.Hg += s.Hg;
     sums.pulled += s.pulled;
   }
   sums.noise = MeasureDetectionNoise(obs, values, plate, threads);
@@ -284,26 +307,45 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   c.sigma_v_px = std::sqrt(sigma_v2);
   c.sigma2_mm2 = sigma_v2 * sum_s2 / static_cast<double>(sums.points);
   c.robot = sigma_v2 * H_pinv * Hs * H_pinv + H_pinv * (B + Op) * H_pinv;
-  // Stated uncertainties of fixed parameters: S = -H_pp^+ H_pq, C_stated = S U_q S^T.
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, P);
+  // Stated uncertainties of fixed parameters and of the plate: S = -H_pp^+ H_pq,
+  // C_stated = S U_q S^T.
+  const int Q = P + kNumPlateTolerances;
+  Eigen::VectorXd u(Q);
+  for (int q = 0; q < P; ++q) u[q] = free[q] ? 0.0 : std::max(0.0, stated_u[q]);
+  u[P] = options.u_plate_pitch_mm;
+  u[P + 1] = options.u_plate_depth_mm;
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, Q);
   bool any_stated = false;
-  for (int q = 0; q < P; ++q) {
-    if (free[q] || !(stated_u[q] > 0.0)) continue;
+  for (int q = 0; q < Q; ++q) {
+    if (!(u[q] > 0.0) || (q >= P && sums.Hg.cols() != kNumPlateTolerances)) continue;
     any_stated = true;
     Eigen::VectorXd h(p);
-    for (int a = 0; a < p; ++a) h[a] = sums.H(c.params[a], q);
+    for (int a = 0; a < p; ++a) h[a] = q < P ? sums.H(c.params[a], q) : sums.Hg(c.params[a], q - P);
     S.col(q) = -H_pinv * h;
   }
   if (any_stated) {
-    Eigen::VectorXd u2(P);
-    for (int q = 0; q < P; ++q) u2[q] = free[q] ? 0.0 : stated_u[q] * stated_u[q];
-    c.stated = S * u2.asDiagonal() * S.transpose();
+    c.stated = S * u.cwiseAbs2().asDiagonal() * S.transpose();
     c.stated_sensitivity = S;
+    c.stated_u = u;
     c.independent += c.stated;
     c.robot += c.stated;
   }
   c.computed = true;
   return c;
+}
+
+const char* PlateToleranceName(int g) { return g == 0 ? "plate_pitch_mm" : "plate_depth_mm"; }
+
+PlateGeometry PlateWithTolerance(const PlateGeometry& plate, int g, double delta) {
+  CHECK(g >= 0 && g < kNumPlateTolerances);
+  PlateGeometry out = plate;
+  if (g == 0) {
+    out.pitch += delta;
+  } else {
+    out.depth += delta;
+    out.central_depth += delta;
+  }
+  return out;
 }
 
 double CovarianceEstimate::Std(int param) const {

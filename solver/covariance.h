@@ -65,6 +65,9 @@
 //   C_stated = S U_q S^T,   U_q = diag(u_q^2),
 // added to both C_ind and C_rob (the fixed value's error is independent of the noise and the
 // robot's). C_stated and S are kept apart for the GUM budget (solver/gum_budget.h).
+// The plate's tolerances (uncertainty.u_plate_pitch_mm, u_plate_depth_mm) are two more such
+// columns: H_pg = J^T dr/dg over the accepted points, dr/dg by central differences of the
+// residuals with the plate's pitch (or both groove depths) moved by +-kPlateStepMm.
 #ifndef LPCAL_SOLVER_COVARIANCE_H_
 #define LPCAL_SOLVER_COVARIANCE_H_
 
@@ -90,6 +93,16 @@ constexpr double kDirectionComponent = 0.1;
 // std is ~1.25 / sqrt(n), 4 % at 1000.
 constexpr size_t kMinNoiseTriplets = 1000;
 
+// The plate's tolerances as stated columns after the kNumParams parameters: 0 the pitch D,
+// 1 the groove depth (H and HC together).
+constexpr int kNumPlateTolerances = 2;
+const char* PlateToleranceName(int g);  // "plate_pitch_mm", "plate_depth_mm"
+// The plate with tolerance g moved by delta (mm).
+PlateGeometry PlateWithTolerance(const PlateGeometry& plate, int g, double delta);
+// The central-difference step: 1 um, a fifth of the final blend width (5 um) and far above
+// the residuals' rounding (~1e-13 mm, so ~1e-7 relative in the derivative).
+constexpr double kPlateStepMm = 1e-3;
+
 // The accumulated second moments, over all kNumParams columns (parameter units).
 struct InformationSums {
   Eigen::MatrixXd H;  // J^T J                    (kNumParams^2)
@@ -103,8 +116,11 @@ struct InformationSums {
   double sum_sq = 0;       // sum r_i^2 (mm^2)
   size_t points = 0;       // N
   Eigen::MatrixXd O;       // c^2 sum over the points Huber pulls J^T J (kNumParams^2; empty: none)
-  size_t pulled = 0;       // their number
-  DetectionNoise noise;    // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
+  // J^T dr/dg over the accepted points (kNumParams x kNumPlateTolerances; the header), the
+  // columns of the tolerances not stated zero; empty: none stated.
+  Eigen::MatrixXd Hg;
+  size_t pulled = 0;     // their number
+  DetectionNoise noise;  // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
 };
 
 struct CovarianceEstimate {
@@ -127,9 +143,11 @@ struct CovarianceEstimate {
   // Std() is NaN (the matrices keep the pseudo-inverse's minimum-norm values).
   std::vector<bool> undetermined;
   // The stated uncertainties' part (the header): C_stated (p x p, included in both matrices
-  // above) and S (p x kNumParams, zero in the columns without a stated u). Empty: none stated.
+  // above), S (p x (kNumParams + kNumPlateTolerances), zero in the columns without a stated u)
+  // and those u (the fixed parameters', then the plate's). Empty: none stated.
   Eigen::MatrixXd stated;
   Eigen::MatrixXd stated_sensitivity;
+  Eigen::VectorXd stated_u;
   // J^T J over every parameter, free or not (kNumParams^2): what a fit holding some of them
   // needs to carry their uncertainty over (solver/locate.h).
   Eigen::MatrixXd information;
@@ -155,7 +173,8 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
                                       const UncertaintyOptions& options, int threads);
 
 // The linear algebra of the header on given sums (tested on closed-form linear models);
-// `stated_u`: the fixed parameters' stated uncertainties (0: exact).
+// `stated_u`: the fixed parameters' stated uncertainties (0: exact); the plate's from
+// options (with sums.Hg).
 CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,
                                              const ParamVector& weights,
                                              const UncertaintyOptions& options,

@@ -132,13 +132,14 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
     // the fixed value q (directly and through the fit's response S).
     double st = 0.0;
     if (stated) {
-      for (int q = 0; q < kNumParams; ++q) {
-        if (!(options.stated_u[q] > 0.0)) continue;
-        double total = g.c_param[a][q];
+      for (Eigen::Index q = 0; q < covariance.stated_u.size(); ++q) {
+        if (!(covariance.stated_u[q] > 0.0)) continue;
+        // The plate's tolerances (q >= kNumParams) do not move the point itself.
+        double total = q < kNumParams ? g.c_param[a][q] : 0.0;
         for (size_t i = 0; i < p; ++i) {
           total += g.c_param[a][covariance.params[i]] * covariance.stated_sensitivity(i, q);
         }
-        st += std::pow(total * options.stated_u[q], 2);
+        st += std::pow(total * covariance.stated_u[q], 2);
       }
     }
     g.detection[a] = std::sqrt(det);

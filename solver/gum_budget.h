@@ -12,8 +12,9 @@
 //                   u_r^2 (|l|^2 - l_i^2) for omega ~ u_r per axis; a translation by t)
 //   detection       u_det,i^2 = (dP_i/du u_U)^2 + (dP_i/dv u_V)^2
 //   stated          u_st,i^2 = sum_q (dP_i/dq + c_i S_q)^2 u_q^2 over the fixed parameters q
-//                   with a stated uncertainty u_q (type B; S_q the fit's response to q,
-//                   solver/covariance.h): the point's total derivative with respect to q. Its
+//                   with a stated uncertainty u_q and the plate's tolerances (type B; S_q the
+//                   fit's response to q, solver/covariance.h; a plate tolerance moves no
+//                   measured point itself: dP_i/dq = 0): the point's total derivative. Its
 //                   share of C is taken out of the transformation term (C - C_stated there)
 //   per axis        u_c,i = sqrt(u_tp,i^2 + u_rob,i^2 + u_det,i^2 + u_st,i^2)   (eqs. 19-21)
 //   Euclidean       u_c = sqrt(u_c,X^2 + u_c,Y^2 + u_c,Z^2), and so for each contribution

@@ -177,6 +177,46 @@ TEST(CalibrateTest, StatedUncertaintyOfFixedCuIsTheRefitsResponse) {
   }
 }
 
+// The plate's tolerances (uncertainty.u_plate_pitch_mm, u_plate_depth_mm) against the
+// nonlinear refits with the plate's pitch, or both groove depths, moved by u. Measured with
+// lpcal calibrate on the paper preset at 40 profiles, u = 0.01 mm: the pitch moves f by
+// 0.0024 mm, alpha by 0.0035 deg, L by 0.0086 mm (the plate is the length standard), the
+// depth Z_BR by 0.0084 mm, each within 2.5 % of the refit. One-sided refits (a pitch below 25
+// mm would refuse the coarse blur of 12.5 mm), so 5 % also holds their O(u) curvature.
+TEST(CalibrateTest, PlateTolerancesAreTheRefitsResponse) {
+  SimulationOptions so = SmallSimulation("detection-only", 20);
+  so.seed = 4;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  HoldFixedAtTruth(so.truth, &o);
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult nominal = lpcal::Calibrate(sim.scans, o);
+  ASSERT_TRUE(nominal.converged);
+  const double u = 0.01;
+  for (int g = 0; g < kNumPlateTolerances; ++g) {
+    CalibrationOptions stated = o, moved = o;
+    (g == 0 ? stated.uncertainty.u_plate_pitch_mm : stated.uncertainty.u_plate_depth_mm) = u;
+    moved.plate = PlateWithTolerance(o.plate, g, u);
+    const CalibrationResult r = lpcal::Calibrate(sim.scans, stated);
+    const CalibrationResult m = lpcal::Calibrate(sim.scans, moved);
+    ASSERT_TRUE(r.converged && m.converged);
+    const CovarianceEstimate& c = r.covariance;
+    ASSERT_EQ(c.stated_u.size(), kNumParams + kNumPlateTolerances);
+    EXPECT_EQ(c.stated_u[kNumParams + g], u);
+    int checked = 0;
+    for (size_t a = 0; a < c.params.size(); ++a) {
+      const int i = c.params[a];
+      const double linear = c.StdAt(c.stated, a);
+      if (linear < 0.05 * c.Std(i)) continue;  // barely moved: convergence noise only
+      ++checked;
+      EXPECT_NEAR(linear, std::abs(m.values[i] - nominal.values[i]), 0.05 * linear)
+          << PlateToleranceName(g) << " " << ParamName(i);
+    }
+    EXPECT_GE(checked, 1) << PlateToleranceName(g);
+    EXPECT_GT(r.gum.stated[3], 0.0);
+  }
+}
+
 // The paper's robot error: the fit absorbs per-scan errors, so its DEV is below the truth's.
 TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
   const SimRun r = CalibrateSim("paper", 30, 3);

@@ -184,7 +184,7 @@ TEST(CovarianceTest, StatedSensitivityIsTheRefitsResponse) {
   InformationSums s = Sums(m, y, Eigen::VectorXd::Zero(6));
   const CovarianceEstimate c =
       CovarianceFromInformation(s, Flags(free), ParamVector{}, UncertaintyOptions(), u);
-  ASSERT_EQ(c.stated_sensitivity.cols(), P);
+  ASSERT_EQ(c.stated_sensitivity.cols(), P + kNumPlateTolerances);
   Eigen::MatrixXd Af(m.A.rows(), free.size());
   for (size_t a = 0; a < free.size(); ++a) Af.col(a) = m.A.col(free[a]);
   for (int q : {kCU, kCV}) {

@@ -174,21 +174,29 @@ TEST(GumBudgetTest, CombinationByHand) {
   EXPECT_NEAR(std::abs(g.c_v[2]), 0.44, 0.05);
 }
 
-// The stated line (a fixed cU with u 1 px): the point's total derivative with respect to cU,
-// directly and through the fit's response S (here f moves by 2e-3 mm per px of cU), both
-// derivatives by central differences of the chain; the stated share of C (S u^2 S^T) is
-// taken out of the transformation term, which keeps only its own 1e-4 mm^2.
+// The stated line (a fixed cU with u 1 px and the plate's pitch with u 0.01 mm): the point's
+// total derivative with respect to each, directly (cU only) and through the fit's response S
+// (here f moves by 2e-3 mm per px of cU and 0.05 mm per mm of pitch), the derivatives by
+// central differences of the chain; the stated share of C (S u^2 S^T) is taken out of the
+// transformation term, which keeps only its own 1e-4 mm^2.
 TEST(GumBudgetTest, StatedLineByHand) {
   Fixture fx;
   UncertaintyOptions& u = fx.options.uncertainty;
   u.u_robot_mm = u.u_robot_deg = u.u_jitter_mm = u.u_u_px = 0.0;
   u.u_v_px = 0.0;
-  fx.options.stated_u[kCU] = 1.0;
   const double k = 2e-3;  // df / dcU, mm per px
-  CovarianceEstimate c = OnlyF(1e-4 + k * k);
-  c.stated = Eigen::MatrixXd::Constant(1, 1, k * k);
-  c.stated_sensitivity = Eigen::MatrixXd::Zero(1, kNumParams);
+  // And the plate's pitch known to 0.01 mm, moving f by 0.05 mm per mm (no direct term: the
+  // plate's geometry does not move a measured point).
+  const double kp = 0.05, up = 0.01;
+  const double stated_var = k * k + kp * kp * up * up;
+  CovarianceEstimate c = OnlyF(1e-4 + stated_var);
+  c.stated = Eigen::MatrixXd::Constant(1, 1, stated_var);
+  c.stated_sensitivity = Eigen::MatrixXd::Zero(1, kNumParams + kNumPlateTolerances);
   c.stated_sensitivity(0, kCU) = k;
+  c.stated_sensitivity(0, kNumParams) = kp;
+  c.stated_u = Eigen::VectorXd::Zero(kNumParams + kNumPlateTolerances);
+  c.stated_u[kCU] = 1.0;
+  c.stated_u[kNumParams] = up;
   const ParamVector p = PaperTruth();
   const GumBudget g =
       ComputeGumBudget(fx.sim.scans, fx.obs, p, c, fx.options, -1, 50.0, std::nan(""));
@@ -211,7 +219,7 @@ TEST(GumBudgetTest, StatedLineByHand) {
   for (int a = 0; a < 3; ++a) {
     const double cf = (fp[a] - fm[a]) / (2 * hf);
     const double ccu = (cp[a] - cm[a]) / (2 * hc);
-    const double st2 = std::pow(ccu + cf * k, 2);  // u_cU = 1 px
+    const double st2 = std::pow(ccu + cf * k, 2) + std::pow(cf * kp * up, 2);  // u_cU = 1 px
     const double tp2 = 1e-4 * cf * cf;
     // Central differences: 1e-6 relative and 1e-8 mm absolute as in CombinationByHand.
     EXPECT_NEAR(g.stated[a], std::sqrt(st2), 1e-6 * std::sqrt(st2) + 1e-8) << a;
