@@ -116,10 +116,10 @@ struct InformationSums {
   double sum_sq = 0;       // sum r_i^2 (mm^2)
   size_t points = 0;       // N
   Eigen::MatrixXd O;       // c^2 sum over the points Huber pulls J^T J (kNumParams^2; empty: none)
+  size_t pulled = 0;       // their number
   // J^T dr/dg over the accepted points (kNumParams x kNumPlateTolerances; the header), the
   // columns of the tolerances not stated zero; empty: none stated.
   Eigen::MatrixXd Hg;
-  size_t pulled = 0;     // their number
   DetectionNoise noise;  // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
 };
 
