@@ -148,15 +148,16 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
                                 ? ResidualForm::kHeight
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
-  // The final stage's loss: LM's Huber (or plain squares) at the scale its final stage used,
-  // else the gate of the reported DEV (Powell's merit, LM's final_stage_gated).
+  // The final stage's loss: LM's Huber (or plain squares) at the scale its final stage used
+  // (the cap acts on a per-point scale only, solver/point_loss.h), else the gate of the
+  // reported DEV (Powell's merit, LM's final_stage_gated).
   PointLoss loss = PointLoss::Gated(result->gate_mm);
   if (options.method == SolverMethod::kLm && !options.lm.final_stage_gated &&
       !result->stages.empty()) {
     const StageRecord& last = result->stages.back();
     loss = last.loss == LossType::kHuber
                ? PointLoss::Huber(last.loss_scale_mm, last.loss_detection_px, last.loss_floor_mm,
-                                  options.lm.huber_scale_mm > 0.0 ? 0.0 : options.gate.max_dz_mm)
+                                  last.loss_detection_px > 0.0 ? options.gate.max_dz_mm : 0.0)
                : PointLoss::Squared();
   }
   const InformationSums sums =

@@ -89,12 +89,15 @@ class ProgressCallback : public ceres::IterationCallback {
 CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
     : obs_(obs), options_(options), values_(options.values) {}
 
-std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface) const {
+std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface,
+                                               int profile_stride) const {
+  CHECK_GE(profile_stride, 1);
   std::vector<double> slopes(obs_.NumPoints(), std::nan(""));
   const double* parameters[3] = {values_.data() + kIntrinsicOffset, values_.data() + kHandEyeOffset,
                                  values_.data() + kPlateOffset};
   ParallelFor(obs_.profiles.size(), options_.lm.threads, [&](size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
+      if (k % static_cast<size_t>(profile_stride) != 0) continue;
       const ProfileObservation& p = obs_.profiles[k];
       const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(obs_, p, options_.plate, surface));
       cost->DetectionScales(parameters, slopes.data() + p.begin);
@@ -106,7 +109,8 @@ std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface) cons
 std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
                                                           const PointLoss& loss, int profile_stride,
                                                           bool extrinsics_only, ResidualForm form,
-                                                          bool hold_hand_eye_rotation) {
+                                                          bool hold_hand_eye_rotation,
+                                                          std::vector<double> slopes) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
@@ -114,20 +118,14 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
   auto problem = std::make_unique<ceres::Problem>(po);
   const bool detection = form == ResidualForm::kDetection;
   std::vector<std::unique_ptr<ProfileCost>> costs(obs_.profiles.size());
-  scales_.assign(detection ? obs_.NumPoints() : 0, std::nan(""));
+  // s_i at the current values, every used profile (the caller's, when it has them).
+  scales_.clear();
+  if (detection) scales_ = slopes.empty() ? Slopes(surface, profile_stride) : std::move(slopes);
+  CHECK(!detection || scales_.size() == obs_.NumPoints());
   for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
     const ProfileObservation& p = obs_.profiles[k];
     costs[k].reset(ProfileCost::Of(obs_, p, options_.plate, surface, loss,
                                    detection ? scales_.data() + p.begin : nullptr));
-  }
-  if (detection) {  // s_i at the current values, every used profile
-    const double* parameters[3] = {intrinsics(), hand_eye(), plate()};
-    ParallelFor(obs_.profiles.size(), options_.lm.threads, [&](size_t begin, size_t end) {
-      for (size_t k = begin; k < end; ++k) {
-        if (costs[k])
-          costs[k]->DetectionScales(parameters, scales_.data() + obs_.profiles[k].begin);
-      }
-    });
   }
   for (std::unique_ptr<ProfileCost>& cost : costs) {
     if (cost) problem->AddResidualBlock(cost.release(), nullptr, intrinsics(), hand_eye(), plate());
@@ -214,13 +212,14 @@ namespace {
 // The final stage's automatic Huber with its per-point scale (solver/point_loss.h): sigma_v
 // measured from the flat-top second differences (solver/detection_noise.h) and tau from the
 // residuals; one c (FinalStageLoss) where sigma_v cannot be measured.
+// `slopes`: CalibrationProblem::Slopes at cp's values (the stage's problem uses them too).
 PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& options,
                         const PlateSurface& surface, int threads, const CalibrationProblem& cp,
+                        const std::vector<double>& slopes,
                         const std::function<double()>& robust_sigma) {
   const DetectionNoise noise = MeasureDetectionNoise(obs, cp.values(), options.plate, threads);
   auto one_c = [&] { return FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm); };
   if (noise.triplets < kMinNoiseTriplets || !(noise.sigma_v > 0.0)) return one_c();
-  const std::vector<double> slopes = cp.Slopes(surface);
   const std::vector<double> e = PlateResiduals(obs, cp.values(), options.plate, surface, threads);
   const double tau = ResidualFloor(e, slopes, noise.sigma_v);
   std::vector<double> magnitude;
@@ -251,6 +250,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
   stage.profile_stride = ls.profile_stride;
   stage.residual = ls.form;
   PointLoss loss = PointLoss::Squared();
+  std::vector<double> slopes;  // the detection form's s_i, when computed here already
   if (ls.is_final && options.lm.final_stage_gated) {
     stage.gate_mm = dev_before.gate_mm;
     loss = PointLoss::Gated(dev_before.gate_mm);
@@ -263,7 +263,8 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     } else if (options.lm.final_stage_loss == LossType::kHuber &&
                options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
                !obs.sensor_xz) {
-      loss = PerPointHuber(obs, options, ls.surface, threads, *cp, robust_sigma);
+      slopes = cp->Slopes(ls.surface, ls.profile_stride);
+      loss = PerPointHuber(obs, options, ls.surface, threads, *cp, slopes, robust_sigma);
     } else {
       loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
     }
@@ -272,8 +273,9 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     stage.loss_detection_px = loss.detection_px;
     stage.loss_floor_mm = loss.floor_mm;
   }
-  std::unique_ptr<ceres::Problem> problem = cp->Build(
-      ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form, ls.hold_hand_eye_rotation);
+  std::unique_ptr<ceres::Problem> problem =
+      cp->Build(ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form,
+                ls.hold_hand_eye_rotation, std::move(slopes));
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;

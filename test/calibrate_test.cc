@@ -134,12 +134,9 @@ TEST(CalibrateTest, FarStartConvergesThroughCoarseStages) {
 // deg per px); 5 % leaves room for the fits' own convergence (function tolerance 1e-9) and
 // is far below a wrong sign, factor or column (which moves the figure by its whole size).
 TEST(CalibrateTest, StatedUncertaintyOfFixedCuIsTheRefitsResponse) {
-  SimulationOptions so = SmallSimulation("detection-only", 20);
-  so.seed = 3;
-  const SimulationOutput sim = Simulate(so);
-  CalibrationOptions o;
-  HoldFixedAtTruth(so.truth, &o);
-  o.lm.dev_every_iteration = false;
+  const SimRun base = CalibrateSim("detection-only", 20, 3);  // cU exact: the plain fit
+  const SimulationOutput& sim = base.sim;
+  CalibrationOptions o = base.options;
   o.stated_u[kCU] = 0.5;
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   ASSERT_TRUE(r.converged);
@@ -165,9 +162,8 @@ TEST(CalibrateTest, StatedUncertaintyOfFixedCuIsTheRefitsResponse) {
   }
   EXPECT_GE(checked, 3);  // cU's weak direction: the hand-eye translations, RX_SZ, RX_BR
   // Without the stated u the std is the fit's alone: the stated part comes on top of it.
-  CalibrationOptions exact = o;
-  exact.stated_u[kCU] = 0.0;
-  const CalibrationResult plain = lpcal::Calibrate(sim.scans, exact);
+  const CalibrationResult& plain = base.result;
+  ASSERT_TRUE(plain.converged);
   for (size_t a = 0; a < c.params.size(); ++a) {
     const double s0 = plain.covariance.StdAt(plain.covariance.robot, a);
     const double st = c.StdAt(c.stated, a);
@@ -184,13 +180,10 @@ TEST(CalibrateTest, StatedUncertaintyOfFixedCuIsTheRefitsResponse) {
 // depth Z_BR by 0.0084 mm, each within 2.5 % of the refit. One-sided refits (a pitch below 25
 // mm would refuse the coarse blur of 12.5 mm), so 5 % also holds their O(u) curvature.
 TEST(CalibrateTest, PlateTolerancesAreTheRefitsResponse) {
-  SimulationOptions so = SmallSimulation("detection-only", 20);
-  so.seed = 4;
-  const SimulationOutput sim = Simulate(so);
-  CalibrationOptions o;
-  HoldFixedAtTruth(so.truth, &o);
-  o.lm.dev_every_iteration = false;
-  const CalibrationResult nominal = lpcal::Calibrate(sim.scans, o);
+  const SimRun base = CalibrateSim("detection-only", 20, 4);
+  const SimulationOutput& sim = base.sim;
+  const CalibrationOptions& o = base.options;
+  const CalibrationResult& nominal = base.result;
   ASSERT_TRUE(nominal.converged);
   const double u = 0.01;
   for (int g = 0; g < kNumPlateTolerances; ++g) {
