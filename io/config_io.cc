@@ -236,6 +236,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadBool("dev_every_iteration", &lm.dev_every_iteration);
     s.ReadBool("pitch_shift_search", &lm.pitch_shift_search);
     s.ReadInteger("max_pitch_shift_reruns", &lm.max_pitch_shift_reruns);
+    s.ReadNumber("gauge_threshold", &lm.gauge_threshold);
     if (const ojson* pj = s.Child("powell")) {
       Section ps(r, *pj, s.Place("powell"));
       PowellCalibrationOptions& po = o->powell;
@@ -438,6 +439,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"dev_every_iteration", o.lm.dev_every_iteration},
                  {"pitch_shift_search", o.lm.pitch_shift_search},
                  {"max_pitch_shift_reruns", o.lm.max_pitch_shift_reruns},
+                 {"gauge_threshold", o.lm.gauge_threshold},
                  {"powell",
                   {{"max_iterations", o.powell.max_iterations},
                    {"dev_tolerance", o.powell.dev_tolerance},

@@ -252,6 +252,16 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                         {"score", a.score},
                         {"kept", a.kept}});
   }
+  ojson gauge = ojson::array();  // solver/gauge.h: held at the start value by the solve
+  for (const GaugeHold& h : r.gauge) {
+    ojson comps = ojson::object();
+    for (const auto& [param, v] : h.components) comps[ParamName(param)] = v;
+    gauge.push_back({{"parameter", ParamName(h.param)},
+                     {"value", h.value},
+                     {"relative_singular_value", h.relative},
+                     {"null", h.null},
+                     {"direction", comps}});
+  }
   ojson start = {{"hand_eye", ToString(r.hand_eye_start)}, {"plate", ToString(r.plate_start)}};
   if (r.auto_start) {  // solver/auto_start.h
     const AutoStartResult& a = *r.auto_start;
@@ -277,6 +287,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                  {"stages", stages},
                  {"shift_searches", shift_searches},
                  {"attempts", attempts},
+                 {"gauge", gauge},
                  {"plate_twin",
                   {{"turned_deg", 90 * r.plate_quarter_turns},
                    {"exact_twins", r.plate_exact_twins},
@@ -428,6 +439,19 @@ class RecordReader : public JsonReader {
   }
 };
 
+// A direction's components, {"name": component, ...}, in the file's order.
+std::vector<std::pair<int, double>> ReadComponents(const RecordReader& r, const ojson& comps,
+                                                   const std::string& at) {
+  r.ExpectObject(comps, at);
+  std::vector<std::pair<int, double>> out;
+  for (auto it = comps.begin(); it != comps.end(); ++it) {
+    const std::optional<int> i = FindParam(it.key());
+    if (!i) r.Fail(at + "." + it.key(), "is not a parameter");
+    out.push_back({*i, r.NumberOrNull(*it, at + "." + it.key())});
+  }
+  return out;
+}
+
 void ReadUncertainty(const RecordReader& r, const ojson& u, ResultRecord::Uncertainty* out) {
   const std::string place = "uncertainty";
   r.ExpectObject(u, place);
@@ -486,12 +510,7 @@ void ReadUncertainty(const RecordReader& r, const ojson& u, ResultRecord::Uncert
     w.relative = r.NumberAt(d, "relative_singular_value", at);
     w.null = r.BoolAt(d, "null", at, false);
     if (const ojson* comps = r.Find(d, "parameters")) {
-      r.ExpectObject(*comps, at + ".parameters");
-      for (auto it = comps->begin(); it != comps->end(); ++it) {
-        const std::optional<int> i = FindParam(it.key());
-        if (!i) r.Fail(at + ".parameters." + it.key(), "is not a parameter");
-        w.components.push_back({*i, r.NumberOrNull(*it, at + ".parameters." + it.key())});
-      }
+      w.components = ReadComponents(r, *comps, at + ".parameters");
     }
     if (const ojson* fix = r.Find(d, "fix"); fix && !fix->is_null()) {
       w.recommend_fix = r.Param(*fix, at + ".fix");
@@ -661,6 +680,19 @@ ResultRecord ParseResultRecord(const ojson& j, const std::string& name) {
     out.has_solver = true;
     out.method = r.ChoiceAt(*s, "method", "solver", SolverMethod::kLm);
     out.iterations = static_cast<int>(r.IntegerAt(*s, "iterations", "solver"));
+    r.Objects(*s, "gauge", "solver", [&](const ojson& g, const std::string& at) {
+      GaugeHold h;
+      const ojson* name = r.Find(g, "parameter");
+      if (!name) r.Fail(at + ".parameter", "is missing");
+      h.param = r.Param(*name, at + ".parameter");
+      h.value = r.NumberAt(g, "value", at);
+      h.relative = r.NumberAt(g, "relative_singular_value", at);
+      h.null = r.BoolAt(g, "null", at, false);
+      if (const ojson* comps = r.Find(g, "direction")) {
+        h.components = ReadComponents(r, *comps, at + ".direction");
+      }
+      out.gauge.push_back(std::move(h));
+    });
   }
   r.Objects(j, "history", "", [&](const ojson& it, const std::string& at) {
     IterationRecord rec;

@@ -78,6 +78,7 @@ struct ResultRecord {
   bool has_solver = false;
   SolverMethod method = SolverMethod::kLm;
   int iterations = 0;
+  std::vector<GaugeHold> gauge;          // solver.gauge (solver/gauge.h); absent: none
   std::vector<IterationRecord> history;  // stage, iteration, cost, dev_mm
   struct Uncertainty {
     bool computed = false;

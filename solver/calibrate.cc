@@ -9,6 +9,7 @@
 #include "solver/auto_start.h"
 #include "solver/data_checks.h"
 #include "solver/deviation.h"
+#include "solver/gauge.h"
 #include "solver/lm_calibration.h"
 #include "solver/method.h"
 #include "solver/observations.h"
@@ -163,8 +164,26 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
   const InformationSums sums =
       AccumulateInformation(obs, result->values, options.plate, surface, loss, form,
                             options.uncertainty, options.lm.threads);
-  result->covariance = CovarianceFromInformation(sums, options.optimize, options.weight,
-                                                 options.uncertainty, options.stated_u);
+  // The gauge held by the solve, searched again at the solution (solver/gauge.h): the held
+  // parameters still on an exactly null direction leave the covariance.
+  ParamFlags free = options.optimize;
+  if (!result->gauge.empty()) {
+    std::vector<int> held;
+    for (GaugeHold& h : result->gauge) {
+      held.push_back(h.param);
+      h.null = false;
+    }
+    const double t = options.uncertainty.svd_threshold;
+    for (const GaugeHold& exact : FindGauge(sums.R, free, t, t, held)) {
+      for (GaugeHold& h : result->gauge) {
+        if (h.param != exact.param) continue;
+        h.null = true;
+        free[h.param] = false;
+      }
+    }
+  }
+  result->covariance =
+      CovarianceFromInformation(sums, free, options.weight, options.uncertainty, options.stated_u);
   for (const std::string& w : result->covariance.warnings) result->warnings.push_back(w);
   // Many points beyond Huber's c: gross outliers, each pulling with c (solver/covariance.h).
   const CovarianceEstimate& c = result->covariance;
@@ -219,7 +238,6 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
     }
     return result;
   }
-  WarnStructuralNullDirections(options.optimize, &result.warnings);
   const Observations obs = BuildObservations(scans, options.clip, options.reduction);
   result.points_used = obs.NumPoints();
   result.profiles_used = obs.profiles.size();
@@ -257,6 +275,12 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   result.stages = std::move(outcome.stages);
   result.shift_searches = std::move(outcome.shift_searches);
   result.attempts = std::move(outcome.attempts);
+  // The gauge held by the solve (solver/gauge.h): those parameters were not optimized; the
+  // exactly null ones leave the covariance too, the practically null ones stay in it (their
+  // large std is the uncertainty along the direction held).
+  result.gauge = std::move(outcome.gauge);
+  for (const GaugeHold& h : result.gauge) result.optimized[h.param] = false;
+  WarnStructuralNullDirections(result.optimized, &result.warnings);
   if (outcome.auto_start) {
     result.auto_start = std::move(outcome.auto_start);
     result.auto_start_fallback = true;
@@ -283,6 +307,9 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
     const Clock::time_point tu = Clock::now();
     AddUncertainty(scans, obs, options, &result);
     result.seconds_uncertainty = SecondsSince(tu);
+  }
+  for (const GaugeHold& h : result.gauge) {
+    result.warnings.push_back(DescribeGaugeHold(h, options.lm.gauge_threshold));
   }
   result.seconds_total = SecondsSince(t0);
   return result;

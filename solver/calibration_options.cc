@@ -151,6 +151,9 @@ std::string CalibrationOptions::Check(bool require_free) const {
   }
   if (lm.max_iterations_per_stage < 1) err << "solver.max_iterations_per_stage must be >= 1; ";
   if (lm.max_pitch_shift_reruns < 0) err << "solver.max_pitch_shift_reruns must be >= 0; ";
+  if (!(lm.gauge_threshold >= 0.0 && lm.gauge_threshold < 1.0)) {
+    err << "solver.gauge_threshold must be in [0, 1) (a relative singular value; 0: none held); ";
+  }
   if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||
       !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0) ||
       !(lm.coarse_stage_function_tolerance > 0.0)) {

@@ -128,6 +128,15 @@ struct LmOptions {
   // max_pitch_shift_reruns times in one solve). Needs X_BR, Y_BR and Z_BR free.
   bool pitch_shift_search = true;
   int max_pitch_shift_reruns = 4;
+  // The gauge held inside the solve (solver/gauge.h): before the first stage that frees the
+  // intrinsics, a direction whose singular value (unit columns) lies below gauge_threshold of
+  // the largest has a parameter held at its start value; 0: none held. Measured on the paper's
+  // cell with every parameter free (docs/model.md, "The gauge"): the held directions lay at
+  // 2e-16 (exact) from Table A1's start and at 2.4e-6 and 2.3e-5 from a start with the
+  // distortion already fitted (LM crawled along them without converging), the weakest
+  // determined one (cU with the hand-eye translation) at 3.8e-3 to 4.5e-3, where LM converges
+  // as usual; 3e-4 is the gap's geometric middle, 13x from either side.
+  double gauge_threshold = 3e-4;
 };
 
 // The paper's optimizer (section 4.3, solver/powell_calibration.h): Powell's method on the

@@ -14,6 +14,7 @@
 #include "solver/auto_start.h"
 #include "solver/covariance.h"
 #include "solver/deviation.h"
+#include "solver/gauge.h"
 #include "solver/gum_budget.h"
 #include "solver/identifiability.h"
 #include "solver/types.h"
@@ -113,6 +114,9 @@ struct CalibrationResult {
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;  // LM: every pitch-shift search, in order
   std::vector<AttemptRecord> attempts;            // LM: both runs when a failed fit was retried
+  // LM: the parameters held at their start values for (nearly) null directions
+  // (solver/gauge.h); `optimized` marks them false.
+  std::vector<GaugeHold> gauge;
   // LM: the plate's twin kept (solver/pitch_shift.h): quarter turns about Z_R from the fit's
   // own, how many of the four fit exactly as well, the angle from the start's plate rotation.
   int plate_quarter_turns = 0;

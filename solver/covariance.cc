@@ -197,6 +197,54 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   return sums;
 }
 
+Eigen::MatrixXd SquareRootInformation(const Observations& obs, const ParamVector& values,
+                                      const PlateGeometry& plate, const PlateSurface& surface,
+                                      ResidualForm form, int profile_stride, int threads) {
+  CHECK_GE(profile_stride, 1);
+  const double* parameters[3] = {values.data() + kIntrinsicOffset, values.data() + kHandEyeOffset,
+                                 values.data() + kPlateOffset};
+  const size_t stride = static_cast<size_t>(profile_stride);
+  // One R per profile used (in parallel), then stacked in profile order: the same R on any
+  // thread count.
+  std::vector<Eigen::MatrixXd> per_profile(obs.profiles.size());
+  ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
+    RowJ j0, j1, j2;
+    std::vector<double> r, scales;
+    for (size_t k = begin; k < end; ++k) {
+      if (k % stride != 0) continue;
+      const ProfileObservation& po = obs.profiles[k];
+      const int n = static_cast<int>(po.end - po.begin);
+      const bool detection = form == ResidualForm::kDetection;
+      scales.resize(n);
+      const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(
+          obs, po, plate, surface, PointLoss::Squared(), detection ? scales.data() : nullptr));
+      if (detection) cost->DetectionScales(parameters, scales.data());
+      r.resize(n);
+      j0.resize(n, kNumIntrinsics);
+      j1.resize(n, kPoseSize);
+      j2.resize(n, kPoseSize);
+      double* jacobians[3] = {j0.data(), j1.data(), j2.data()};
+      CHECK(cost->Evaluate(parameters, r.data(), jacobians));
+      Eigen::MatrixXd rows(n, P);
+      int used = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!std::isfinite(r[i])) continue;
+        rows.block<1, kNumIntrinsics>(used, kIntrinsicOffset) = j0.row(i);
+        rows.block<1, kPoseSize>(used, kHandEyeOffset) = j1.row(i);
+        rows.block<1, kPoseSize>(used, kPlateOffset) = j2.row(i);
+        ++used;
+      }
+      per_profile[k] = Eigen::MatrixXd::Zero(P, P);
+      AppendRows(rows.topRows(used), &per_profile[k]);
+    }
+  });
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(P, P);
+  for (const Eigen::MatrixXd& Rk : per_profile) {
+    if (Rk.size() > 0) AppendRows(Rk, &R);
+  }
+  return R;
+}
+
 CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const ParamFlags& free,
                                              const ParamVector& weights,
                                              const UncertaintyOptions& options,

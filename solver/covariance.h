@@ -172,6 +172,13 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
                                       const PointLoss& loss, ResidualForm form,
                                       const UncertaintyOptions& options, int threads);
 
+// R alone (R^T R = J^T J over every kNumParams column, J the residuals' Jacobian with plain
+// squares, every point with a finite residual), over every `profile_stride`-th profile: what
+// the gauge search (solver/gauge.h) needs, without the robot's and the noise's sums.
+Eigen::MatrixXd SquareRootInformation(const Observations& obs, const ParamVector& values,
+                                      const PlateGeometry& plate, const PlateSurface& surface,
+                                      ResidualForm form, int profile_stride, int threads);
+
 // The linear algebra of the header on given sums (tested on closed-form linear models);
 // `stated_u`: the fixed parameters' stated uncertainties (0: exact); the plate's from
 // options (with sums.Hg).

@@ -18,6 +18,16 @@ int FixPreference(int param) {
 
 }  // namespace
 
+int RecommendFix(const std::vector<std::pair<int, double>>& components) {
+  int best = -1;
+  for (const auto& [param, v] : components) {
+    const int pref = FixPreference(param);
+    if (pref >= 0 && (best < 0 || pref < FixPreference(best))) best = param;
+  }
+  if (best < 0 && !components.empty()) best = components.front().first;
+  return best;
+}
+
 Identifiability AnalyzeIdentifiability(const CovarianceEstimate& c,
                                        const UncertaintyOptions& options) {
   Identifiability out;
@@ -39,12 +49,7 @@ Identifiability AnalyzeIdentifiability(const CovarianceEstimate& c,
     }
     std::sort(d.components.begin(), d.components.end(),
               [](const auto& x, const auto& y) { return std::abs(x.second) > std::abs(y.second); });
-    int best = -1;
-    for (const auto& [param, v] : d.components) {
-      const int pref = FixPreference(param);
-      if (pref >= 0 && (best < 0 || pref < FixPreference(best))) best = param;
-    }
-    if (best < 0 && !d.components.empty()) best = d.components.front().first;
+    const int best = RecommendFix(d.components);
     d.recommend_fix = best;
     if (best >= 0 && std::find(out.recommend_fix.begin(), out.recommend_fix.end(), best) ==
                          out.recommend_fix.end()) {

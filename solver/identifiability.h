@@ -47,6 +47,10 @@ struct Identifiability {
   std::vector<std::string> warnings;  // plain words, one per weak direction
 };
 
+// The parameter of a direction to fix (the header's rule) from its components (parameter,
+// component), largest |component| first; -1 if none.
+int RecommendFix(const std::vector<std::pair<int, double>>& components);
+
 Identifiability AnalyzeIdentifiability(const CovarianceEstimate& covariance,
                                        const UncertaintyOptions& options);
 

@@ -11,6 +11,7 @@
 #include "solver/covariance.h"
 #include "solver/detection_noise.h"
 #include "solver/deviation.h"
+#include "solver/gauge.h"
 #include "solver/median.h"
 #include "solver/pitch_shift.h"
 #include "solver/profile_cost.h"
@@ -338,12 +339,27 @@ ShiftSearchRecord RecordOf(const PitchShiftResult& shift, int stage) {
   return record;
 }
 
+// The gauge's holds (solver/gauge.h) at `values`, on the stage's surface and profiles.
+std::vector<GaugeHold> SearchGauge(const Observations& obs, const CalibrationOptions& options,
+                                   const ParamVector& values, const LmStage& ls, int threads) {
+  if (!(options.lm.gauge_threshold > 0.0)) return {};
+  const Eigen::MatrixXd R = SquareRootInformation(
+      obs, values, options.plate, ls.surface, ResidualForm::kHeight, ls.profile_stride, threads);
+  std::vector<GaugeHold> holds =
+      FindGauge(R, options.optimize, options.uncertainty.svd_threshold, options.lm.gauge_threshold);
+  for (GaugeHold& h : holds) h.value = values[h.param];
+  return holds;
+}
+
 // The staged solve along one plan from options.values.
 MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options,
                       const MethodContext& context, const std::vector<LmStage>& plan, int threads) {
   const int stages = static_cast<int>(plan.size());
   MethodOutcome outcome;
-  CalibrationProblem cp(obs, options);
+  // The options the stages see: the gauge's holds (solver/gauge.h) leave `optimize` here.
+  CalibrationOptions held = options;
+  CalibrationProblem cp(obs, held);
+  bool gauge_searched = false;
   // The final stage's gate comes from the DEV after the stage before it (or at the start).
   DevSummary dev = context.initial_dev;
   const bool shift_search = options.lm.pitch_shift_search && PitchShiftApplies(options.optimize);
@@ -353,7 +369,12 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
   for (size_t s = 0, next = 1; s < plan.size() && outcome.usable && !outcome.cancelled;
        s = next++) {
     const LmStage& ls = plan[s];
-    StageRecord stage = SolveStage(obs, options, context, threads, ls, static_cast<int>(s), stages,
+    if (!ls.extrinsics_only && !gauge_searched) {  // after the coarse stages (gauge.h)
+      gauge_searched = true;
+      outcome.gauge = SearchGauge(obs, held, cp.values(), ls, threads);
+      for (const GaugeHold& h : outcome.gauge) held.optimize[h.param] = false;
+    }
+    StageRecord stage = SolveStage(obs, held, context, threads, ls, static_cast<int>(s), stages,
                                    dev, &cp, &outcome);
     dev = ExactDev(obs, cp.values(), options);
     stage.dev_mm = dev.dev_mm;

@@ -14,6 +14,8 @@
 //   final    the last blend stage: every profile, the configured residual form
 //            (final_stage_residual), Huber's loss (final_stage_loss) or, with
 //            final_stage_gated, the squares that the paper's gate (eq. 17) accepts at its start.
+// Before the first stage that frees the intrinsics, a free parameter on a (nearly) null
+// direction is held at its start value for the rest of the plan (solver/gauge.h).
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
 // or fewer than min_stage_points points. After every blend stage the plate's whole-pitch
 // shifts are searched (solver/pitch_shift.h). A failed fit runs again from the automatic

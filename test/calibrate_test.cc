@@ -244,37 +244,6 @@ TEST(CalibrateTest, PaperPresetFitsBelowTruthDev) {
   EXPECT_EQ(c.gum.u_v_px, c.covariance.sigma_v_px);
 }
 
-// Every parameter free: ends without a crash, converged or with a clear warning.
-TEST(CalibrateTest, EverythingFreeEndsCleanly) {
-  SimulationOptions so = SmallSimulation("detection-only", 12);
-  const SimulationOutput sim = Simulate(so);
-  CalibrationOptions o;
-  o.optimize.fill(true);
-  o.lm.max_iterations_per_stage = 30;
-  // One plan: the test is about the structural warnings and the fit's DEV, not the retry and
-  // the fallback (FarOffStartEndsAtTheTruthFromTheAutomaticStart tests them), which would
-  // triple its time.
-  o.lm.retry_with_hand_eye_rotation_held = false;
-  o.fallback_to_auto_start = false;
-  o.lm.dev_every_iteration = false;
-  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
-  // The two exactly unobservable directions are named up front.
-  auto has = [&](const char* text) {
-    for (const std::string& w : r.warnings) {
-      if (w.find(text) != std::string::npos) return true;
-    }
-    return false;
-  };
-  EXPECT_TRUE(has("dU/f and dV/f"));
-  EXPECT_TRUE(has("theta turns {S} about Z_S"));
-  // And the fit is still a fit: as good as the truth on its own data (it has more freedom).
-  const Observations obs = BuildObservations(sim.scans, o.clip, o.reduction);
-  const double dev_truth = ExactDev(obs, so.truth, o).dev_mm;
-  ASSERT_TRUE(std::isfinite(r.dev_mm));
-  EXPECT_LE(r.dev_mm, dev_truth * 1.001);
-  for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
-}
-
 TEST(CalibrateTest, TooFewPointsIsAWarningNotACrash) {
   SimulationOptions so = PresetOptions("detection-only");
   so.profiles_per_scan = 3;

@@ -402,6 +402,7 @@ TEST(IdentifiabilityTest, ThetaWithHandEyeRotationIsNamed) {
   o.optimize[kTheta] = true;
   o.lm.dev_every_iteration = false;
   o.lm.max_iterations_per_stage = 20;
+  o.lm.gauge_threshold = 0.0;  // theta left free by the solve: the covariance must find it
   const CalibrationResult r = Calibrate(sim.scans, o);
   const Identifiability& id = r.identifiability;
   ASSERT_TRUE(id.computed);

@@ -413,6 +413,13 @@ TEST(ResultIoTest, RecordReadsBackWhatWasWritten) {
   it.cost = 3.5;
   it.dev_mm = 0.06;
   r.history = {it};
+  GaugeHold hold;  // solver/gauge.h
+  hold.param = kTheta;
+  hold.value = 0.25;
+  hold.relative = 2.5e-16;
+  hold.null = true;
+  hold.components = {{kTheta, 0.73}, {kRZSZ, -0.66}};
+  r.gauge = {hold};
   const ResultRecord back = ParseResultRecord(ResultToJson(r, options, Provenance{}), "mem.json");
   EXPECT_TRUE(back.converged);
   EXPECT_EQ(back.warnings, r.warnings);
@@ -428,6 +435,12 @@ TEST(ResultIoTest, RecordReadsBackWhatWasWritten) {
   EXPECT_EQ(back.history[0].dev_mm, 0.06);
   EXPECT_FALSE(back.uncertainty.computed);
   EXPECT_FALSE(back.gum.computed);
+  ASSERT_EQ(back.gauge.size(), 1u);
+  EXPECT_EQ(back.gauge[0].param, kTheta);
+  EXPECT_EQ(back.gauge[0].value, 0.25);
+  EXPECT_EQ(back.gauge[0].relative, 2.5e-16);
+  EXPECT_TRUE(back.gauge[0].null);
+  EXPECT_EQ(back.gauge[0].components, hold.components);
 
   nlohmann::ordered_json bad = ResultToJson(r, options, Provenance{});
   bad["uncertainty"] = {{"computed", true}, {"parameters", {"f", "L"}}, {"correlation", {{1, 0}}}};
@@ -436,6 +449,15 @@ TEST(ResultIoTest, RecordReadsBackWhatWasWritten) {
     FAIL() << "no error for a 1-row correlation over 2 parameters";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.json: uncertainty.correlation"), std::string::npos)
+        << e.what();
+  }
+  bad = ResultToJson(r, options, Provenance{});
+  bad["solver"]["gauge"][0]["parameter"] = "thetta";
+  try {
+    ParseResultRecord(bad, "bad.json");
+    FAIL() << "no error for a misspelt held parameter";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: solver.gauge[0].parameter"), std::string::npos)
         << e.what();
   }
   bad = ResultToJson(r, options, Provenance{});

@@ -40,7 +40,9 @@ void PrintParameterTable(std::FILE* out, const CalibrationResult& r, const Param
     if (truth) {
       std::fprintf(out, " %14.6f %12.6f", (*truth)[i], r.values[i] - (*truth)[i]);
     }
-    std::fprintf(out, "  %s\n", r.optimized[i] ? "free" : "fixed");
+    bool held = false;  // by the solve, for a (nearly) null direction (solver/gauge.h)
+    for (const GaugeHold& h : r.gauge) held |= h.param == i;
+    std::fprintf(out, "  %s\n", r.optimized[i] ? "free" : held ? "held" : "fixed");
   }
 }
 
