@@ -198,15 +198,18 @@ void Histogram(std::ostringstream& h, const ReportData& d) {
     << "deviation e (&micro;m)</text></svg></section>\n";
 }
 
-void ColourBar(std::ostringstream& h, double scale_mm) {
+// `id`: the gradient's, unique in the page.
+void ColourBar(std::ostringstream& h, double scale_mm, const std::string& id) {
   h << "<svg width=\"460\" height=\"44\" viewBox=\"0 0 460 44\"><defs><linearGradient "
-       "id=\"dev\">";
+       "id=\""
+    << id << "\">";
   for (int k = 0; k <= 10; ++k) {
     h << "<stop offset=\"" << k * 10 << "%\" stop-color=\"" << Rgb(Diverging(k / 5.0 - 1.0))
       << "\"/>";
   }
   h << "</linearGradient></defs><rect x=\"10\" y=\"4\" width=\"400\" height=\"16\" "
-       "fill=\"url(#dev)\" stroke=\"#888\"/>";
+       "fill=\"url(#"
+    << id << ")\" stroke=\"#888\"/>";
   for (int k = 0; k <= 4; ++k) {
     h << "<text x=\"" << 10 + k * 100 << "\" y=\"36\" font-size=\"11\" text-anchor=\"middle\">"
       << Num(1000 * scale_mm * (k / 2.0 - 1.0), "%.0f") << "</text>";
@@ -240,37 +243,242 @@ void DevMap(std::ostringstream& h, const ReportData& d) {
       }
     }
     h << PngImage(rgba, m.nx, m.ny, "deviation map", std::min(960, 6 * m.nx)) << "<br>";
-    ColourBar(h, scale);
+    ColourBar(h, scale, "dev-map");
   }
   h << "</section>\n";
 }
 
-void TopView(std::ostringstream& h, const ReportData& d) {
+// One quantity's binned mean deviation (solver/report_data.h) as points with error bars of
+// +-2 standard errors, in um, with the zero line.
+// `whole`: the bins are whole numbers (scans), each labelled.
+void BinnedPlot(std::ostringstream& h, const BinnedDeviation& b, const std::string& xlabel,
+                bool whole = false) {
+  const int W = 640, H = 200, left = 56, bottom = 34, top = 10, right = 10;
+  double ymax = 1e-3;  // mm
+  for (size_t k = 0; k < b.count.size(); ++k) {
+    if (b.count[k] < 2) continue;
+    ymax = std::max(ymax, std::abs(b.mean[k]) + 2.0 * b.std[k] / std::sqrt(b.count[k]));
+  }
+  ymax *= 1.1;
+  const int n = static_cast<int>(b.count.size());
+  auto X = [&](double k) { return left + (W - left - right) * (k + 0.5) / n; };
+  auto Y = [&](double e) { return top + (H - top - bottom) * (0.5 - 0.5 * e / ymax); };
+  h << "<svg width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H
+    << "\"><line x1=\"" << left << "\" x2=\"" << W - right << "\" y1=\"" << Num(Y(0), "%.1f")
+    << "\" y2=\"" << Num(Y(0), "%.1f") << "\" stroke=\"#888\"/>";
+  std::string line;
+  for (int k = 0; k < n; ++k) {
+    if (b.count[k] < 2) continue;
+    const double se = b.std[k] / std::sqrt(static_cast<double>(b.count[k]));
+    h << "<line x1=\"" << Num(X(k), "%.1f") << "\" x2=\"" << Num(X(k), "%.1f") << "\" y1=\""
+      << Num(Y(b.mean[k] - 2 * se), "%.1f") << "\" y2=\"" << Num(Y(b.mean[k] + 2 * se), "%.1f")
+      << "\" stroke=\"#4575b4\"/>";
+    line += Num(X(k), "%.1f") + "," + Num(Y(b.mean[k]), "%.1f") + " ";
+  }
+  h << "<polyline fill=\"none\" stroke=\"#d73027\" stroke-width=\"1.5\" points=\"" << line
+    << "\"/>";
+  const int ticks = whole ? n - 1 : 4;
+  for (int k = 0; k <= ticks; ++k) {  // x ticks: bin centres, or 5 edges (inside the frame)
+    const double at = whole ? X(k) : left + (W - left - right) * k / 4.0;
+    const double x = whole ? b.x0 + (k + 0.5) * b.width : b.x0 + k * n * b.width / 4;
+    const char* anchor = whole ? "middle" : k == 0 ? "start" : k == ticks ? "end" : "middle";
+    h << "<text x=\"" << Num(at, "%.1f") << "\" y=\"" << H - bottom + 14
+      << "\" font-size=\"11\" text-anchor=\"" << anchor << "\">" << Num(x, "%.4g") << "</text>";
+  }
+  h << "<text x=\"" << left - 4 << "\" y=\"" << top + 10
+    << "\" font-size=\"11\" text-anchor=\"end\">" << Num(1000 * ymax, "%+.1f")
+    << "</text><text x=\"" << left - 4 << "\" y=\"" << H - bottom
+    << "\" font-size=\"11\" text-anchor=\"end\">" << Num(-1000 * ymax, "%+.1f")
+    << "</text><text x=\"" << left - 4 << "\" y=\"" << Num(Y(0) + 4, "%.1f")
+    << "\" font-size=\"11\" text-anchor=\"end\">0</text><text x=\"" << (W + left) / 2 << "\" y=\""
+    << H - 4 << "\" font-size=\"11\" text-anchor=\"middle\">" << xlabel
+    << "; mean deviation (&micro;m) &plusmn; 2 standard errors</text></svg>";
+}
+
+void Structure(std::ostringstream& h, const ReportData& d) {
+  h << "<section id=\"structure\"><h2>Structure of the deviations</h2><p>The mean deviation "
+       "of the accepted points in "
+    << kStructureBins
+    << " bins of where they were detected. Noise averages out: what remains beyond the error "
+       "bars is the model's. A curve against the image column or row means a lens or "
+       "triangulation error (a distortion term held at a wrong value, a principal point off); "
+       "a trend with the stand-off, a scale error (f, L, &alpha;); a robot error shows between "
+       "scans (below), not here.</p>";
+  if (d.stats.points == 0) {
+    h << "<p>No accepted point.</p></section>\n";
+    return;
+  }
+  h << "<h3>Against the image column</h3>";
+  BinnedPlot(h, d.by_u, d.sensor_xz ? "x along the line (mm)" : "image column u (px)");
+  h << "<h3>Against the image row</h3>";
+  BinnedPlot(h, d.by_v, d.sensor_xz ? "z, the range (mm)" : "image row v (px)");
+  h << "<h3>Against the stand-off</h3>";
+  BinnedPlot(h, d.by_range, "distance from the sensor's origin {S} (mm)");
+  h << "</section>\n";
+}
+
+// Each scan's mean deviation (+-2 standard errors) and stand-off, then its cloud from above
+// coloured by deviation: small multiples over the deviation map's area.
+void PerScan(std::ostringstream& h, const ReportData& d) {
+  h << "<section id=\"per-scan\"><h2>Per scan</h2><p>Each scan's accepted points: a robot "
+       "pose error moves a whole scan, so it shows as a step between scans (a mean beyond the "
+       "others' by more than its error bar) rather than as a pattern within one.</p>";
+  const int n = static_cast<int>(d.per_scan.size());
+  if (n == 0 || d.stats.points == 0) {
+    h << "<p>No accepted point.</p></section>\n";
+    return;
+  }
+  BinnedDeviation b;  // the scans as bins of their index
+  b.x0 = -0.5;
+  b.width = 1.0;
+  for (const ScanDeviation& s : d.per_scan) {
+    b.count.push_back(s.points);
+    b.mean.push_back(s.mean);
+    b.std.push_back(s.std);
+  }
+  BinnedPlot(h, b, "scan", true);
+  // The clouds, one per scan, over the deviation map's area at 2 px per mm.
   const DeviationMap& m = d.map;
-  const int px_per_mm = 4;
-  const int W = std::max(1, m.nx * static_cast<int>(m.cell_mm) * px_per_mm);
-  const int H = std::max(1, m.ny * static_cast<int>(m.cell_mm) * px_per_mm);
-  std::vector<uint8_t> rgba(static_cast<size_t>(W) * H * 4, 255);
-  int max_scan = 0;
+  const double scale = ColourScaleMm(d);
+  const int px_per_mm = 2;
+  const int W = std::max(1, static_cast<int>(m.nx * m.cell_mm * px_per_mm));
+  const int H = std::max(1, static_cast<int>(m.ny * m.cell_mm * px_per_mm));
+  std::vector<std::vector<uint8_t>> images(n, std::vector<uint8_t>(static_cast<size_t>(W) * H * 4));
+  for (std::vector<uint8_t>& im : images) {
+    for (size_t k = 0; k < im.size(); ++k) im[k] = (k % 4 == 3) ? 255 : 235;
+  }
   for (size_t i = 0; i < d.points.size(); ++i) {
     const int x = static_cast<int>(std::floor((d.points[i].p[0] - m.x0) * px_per_mm));
     const int y = static_cast<int>(std::floor((d.points[i].p[1] - m.y0) * px_per_mm));
     if (x < 0 || y < 0 || x >= W || y >= H) continue;
-    const auto c = ScanColour(d.points[i].scan);
-    max_scan = std::max(max_scan, d.points[i].scan);
-    uint8_t* px = &rgba[(static_cast<size_t>(H - 1 - y) * W + x) * 4];
-    px[0] = c[0];
-    px[1] = c[1];
-    px[2] = c[2];
+    const auto c = d.accepted[i] ? Diverging(d.deviation[i] / scale)
+                                 : std::array<uint8_t, 3>{0, 0, 0};  // beyond the gate
+    for (int dy = 0; dy < 2 && y - dy >= 0; ++dy) {  // 2 x 2 px: visible when sparse
+      for (int dx = 0; dx < 2 && x + dx < W; ++dx) {
+        uint8_t* px =
+            &images[d.points[i].scan][(static_cast<size_t>(H - 1 - (y - dy)) * W + x + dx) * 4];
+        px[0] = c[0];
+        px[1] = c[1];
+        px[2] = c[2];
+      }
+    }
   }
-  h << "<section id=\"top-view\"><h2>Measured cloud, from above</h2><p>Every point in the "
-       "plate frame {R}, coloured by scan, over the same area as the deviation map.</p>"
-    << PngImage(rgba, W, H, "top view coloured by scan", std::min(960, 6 * m.nx)) << "<p>";
-  for (int s = 0; s <= max_scan; ++s) {
-    h << "<span class=\"swatch\" style=\"background:" << Rgb(ScanColour(s)) << "\"></span>scan "
-      << s << " ";
+  h << "<h3>The cloud of each scan, from above</h3><p>In the plate frame {R} over the deviation "
+       "map's area (X_R to the right, Y_R up), coloured by deviation on the map's scale; black: "
+       "beyond the gate.</p><div style=\"display:flex;flex-wrap:wrap;gap:8px\">";
+  for (int s = 0; s < n; ++s) {
+    h << "<figure style=\"margin:0\">"
+      << PngImage(images[s], W, H, "scan " + std::to_string(s), std::min(300, 2 * W))
+      << "<figcaption>scan " << s << ": mean " << Num(1000 * d.per_scan[s].mean, "%.1f")
+      << " &micro;m</figcaption></figure>";
   }
-  h << "</p></section>\n";
+  h << "</div>";
+  ColourBar(h, scale, "dev-scans");
+  h << "<table><tr><th>scan</th><th>points</th><th>mean (&micro;m)</th><th>std (&micro;m)</th>"
+       "<th>stand-off (mm)</th></tr>";
+  for (int s = 0; s < n; ++s) {
+    const ScanDeviation& sd = d.per_scan[s];
+    h << "<tr><td>" << s << "</td><td>" << sd.points << "</td><td>" << Num(1000 * sd.mean, "%.2f")
+      << "</td><td>" << Num(1000 * sd.std, "%.2f") << "</td><td>" << Num(sd.range_mm, "%.1f")
+      << "</td></tr>";
+  }
+  h << "</table>";
+  h << "</section>\n";
+}
+
+// A 3D view of the cloud coloured by deviation: at most kCloudPoints points (every n-th) as
+// base64 float32 positions and RGB bytes in the canvas's data attributes, drawn by an inline
+// script (no network): drag to turn, wheel to zoom, the heights exaggerated by a slider. The
+// script sets data-drawn to the number of points drawn (the report test reads it back).
+constexpr size_t kCloudPoints = 20000;
+
+void Cloud3d(std::ostringstream& h, const ReportData& d) {
+  h << "<section id=\"cloud-3d\"><h2>The cloud in 3D</h2>";
+  const DeviationMap& m = d.map;
+  if (d.points.empty() || m.nx == 0) {
+    h << "<p>No point.</p></section>\n";
+    return;
+  }
+  const double scale = ColourScaleMm(d);
+  const double cx = m.x0 + 0.5 * m.nx * m.cell_mm, cy = m.y0 + 0.5 * m.ny * m.cell_mm;
+  const size_t stride = (d.points.size() + kCloudPoints - 1) / kCloudPoints;
+  std::string xyz, rgb;
+  size_t shown = 0;
+  for (size_t i = 0; i < d.points.size(); i += stride) {
+    const auto& p = d.points[i].p;
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
+    const float f[3] = {static_cast<float>(p[0] - cx), static_cast<float>(p[1] - cy),
+                        static_cast<float>(p[2])};
+    xyz.append(reinterpret_cast<const char*>(f), sizeof(f));  // little-endian, as JS reads it
+    const auto c =
+        d.accepted[i] ? Diverging(d.deviation[i] / scale) : std::array<uint8_t, 3>{0, 0, 0};
+    rgb.append(reinterpret_cast<const char*>(c.data()), 3);
+    ++shown;
+  }
+  h << "<p>" << shown << " of the " << d.points.size() << " points (every " << stride
+    << "th), in {R}, coloured by deviation on the map's scale (black: beyond the gate). Drag "
+       "to turn, wheel to zoom. Heights &times; <input id=\"cloud3d-z\" type=\"range\" "
+       "min=\"1\" max=\"20\" value=\"5\"> <span id=\"cloud3d-zv\">5</span>.</p>"
+       "<canvas id=\"cloud3d\" width=\"900\" height=\"560\" style=\"border:1px solid #ccc;"
+       "touch-action:none\" data-xyz=\""
+    << Base64(xyz) << "\" data-rgb=\"" << Base64(rgb) << "\"></canvas>";
+  ColourBar(h, scale, "dev-3d");
+  h << R"JS(<script>
+(function () {
+  const c = document.getElementById('cloud3d'), g = c.getContext('2d');
+  const zs = document.getElementById('cloud3d-z'), zv = document.getElementById('cloud3d-zv');
+  function bytes(s) {
+    const b = atob(s), u = new Uint8Array(b.length);
+    for (let i = 0; i < b.length; i++) u[i] = b.charCodeAt(i);
+    return u;
+  }
+  const P = new Float32Array(bytes(c.dataset.xyz).buffer), C = bytes(c.dataset.rgb);
+  const n = C.length / 3, style = new Array(n), depth = new Float32Array(n);
+  const X = new Float32Array(n), Y = new Float32Array(n), order = new Uint32Array(n);
+  let r = 1;
+  for (let i = 0; i < n; i++) {
+    style[i] = 'rgb(' + C[3 * i] + ',' + C[3 * i + 1] + ',' + C[3 * i + 2] + ')';
+    r = Math.max(r, Math.hypot(P[3 * i], P[3 * i + 1]));
+  }
+  let yaw = -0.5, pitch = 0.9, zoom = 1.3;
+  function draw() {
+    const ex = Number(zs.value), cy = Math.cos(yaw), sy = Math.sin(yaw);
+    const cp = Math.cos(pitch), sp = Math.sin(pitch);
+    const s = zoom * 0.48 * Math.min(c.width, c.height) / r;
+    for (let i = 0; i < n; i++) {
+      const x = P[3 * i], y = P[3 * i + 1], z = P[3 * i + 2] * ex;
+      const x1 = cy * x - sy * y, y1 = sy * x + cy * y;  // yaw about Z_R
+      X[i] = c.width / 2 + s * x1;
+      Y[i] = c.height / 2 - s * (cp * y1 + sp * z);  // then tilt about the screen's x
+      depth[i] = sp * y1 - cp * z;                   // larger: farther from the viewer
+      order[i] = i;
+    }
+    order.sort((a, b) => depth[b] - depth[a]);
+    g.fillStyle = '#fff';
+    g.fillRect(0, 0, c.width, c.height);
+    for (let k = 0; k < n; k++) {
+      const i = order[k];
+      g.fillStyle = style[i];
+      g.fillRect(X[i] - 1, Y[i] - 1, 2, 2);
+    }
+    c.dataset.drawn = String(n);
+  }
+  let last = null;
+  c.addEventListener('pointerdown', e => { last = [e.clientX, e.clientY]; c.setPointerCapture(e.pointerId); });
+  c.addEventListener('pointerup', () => { last = null; });
+  c.addEventListener('pointermove', e => {
+    if (!last) return;
+    yaw += 0.01 * (e.clientX - last[0]);
+    pitch = Math.max(-1.57, Math.min(1.57, pitch + 0.01 * (e.clientY - last[1])));
+    last = [e.clientX, e.clientY];
+    draw();
+  });
+  c.addEventListener('wheel', e => { e.preventDefault(); zoom *= Math.exp(-0.001 * e.deltaY); draw(); });
+  zs.addEventListener('input', () => { zv.textContent = zs.value; draw(); });
+  draw();
+})();
+</script>)JS";
+  h << "</section>\n";
 }
 
 void Convergence(std::ostringstream& h, const ResultRecord& r) {
@@ -463,7 +671,9 @@ std::string ReportHtml(const ReportInputs& in) {
   RobotFramesSection(h, r);
   Histogram(h, d);
   DevMap(h, d);
-  TopView(h, d);
+  Structure(h, d);
+  PerScan(h, d);
+  Cloud3d(h, d);
   Convergence(h, r);
   Correlation(h, r);
   Gum(h, r);

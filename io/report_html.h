@@ -1,13 +1,17 @@
-// The calibration report: one self-contained HTML file (inline SVG and PNG data: URIs, no
-// script, no network), from a result (io/result_io.h's ResultRecord: lpcal-result/1 read
-// back typed) and the deviations of its
-// scans (solver/report_data.h). Sections, each an element with the id given:
+// The calibration report: one self-contained HTML file (inline SVG, PNG data: URIs and one
+// inline script for the 3D view; nothing from the network), from a result (io/result_io.h's
+// ResultRecord: lpcal-result/1 read back typed) and the deviations of its scans
+// (solver/report_data.h). Sections, each an element with the id given:
 //   summary          status, DEV, points, warnings
 //   parameters       initial, final, std (the result's estimate and both estimates), free,
 //                    truth and error when known
 //   histogram        the deviations with a Gaussian of the same mean and std; skewness, kurtosis
 //   deviation-map    the mean deviation on the result's grid, diverging colours, its scale
-//   top-view         the measured cloud in {R} from above, coloured by scan
+//   structure        the mean deviation against the image column u, the row v and the
+//                    stand-off, with +-2 standard errors (lens-model errors show as curves)
+//   per-scan         each scan's mean deviation and stand-off (robot errors show as steps)
+//                    and its cloud from above coloured by deviation (small multiples)
+//   cloud-3d         the cloud in {R}, coloured by deviation, turned and zoomed by the mouse
 //   convergence      DEV (or the cost) against iteration, stage boundaries marked (Figure 11)
 //   correlation      the correlation matrix as a heat map (Figure 12)
 //   gum              the GUM budget (Table 4) and the sensitivity coefficients (Table A2)

@@ -24,6 +24,9 @@ std::vector<ReconstructedPoint> Reconstruct(const ScanSet& scans, const ParamVec
         for (uint32_t k = scan.point_begin[i]; k < scan.point_begin[i + 1]; ++k) {
           ReconstructedPoint rp;
           SensorPointFromXz(intr, scan.x[k], scan.v[k], rp.p.data());
+          rp.u = scan.x[k];
+          rp.v = scan.v[k];
+          rp.range_mm = std::hypot(rp.p[0], rp.p[1], rp.p[2]);
           Apply(to_out, rp.p.data(), rp.p.data());
           rp.scan = static_cast<int>(s);
           out.push_back(rp);
@@ -35,6 +38,9 @@ std::vector<ReconstructedPoint> Reconstruct(const ScanSet& scans, const ParamVec
         if (std::isnan(row[u])) continue;
         ReconstructedPoint rp;
         SensorPointFromPixel(intr, trig, static_cast<double>(u), row[u], rp.p.data());
+        rp.u = u;
+        rp.v = row[u];
+        rp.range_mm = std::hypot(rp.p[0], rp.p[1], rp.p[2]);
         Apply(to_out, rp.p.data(), rp.p.data());
         rp.scan = static_cast<int>(s);
         out.push_back(rp);

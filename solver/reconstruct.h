@@ -16,6 +16,10 @@ enum class Frame { kBase, kPlate };
 struct ReconstructedPoint {
   std::array<double, 3> p;
   int scan;
+  // The detection it came from: column u and row v (px), or for sensor_xz scans the pair's
+  // x and z (mm); and its distance from the sensor's origin {S} (mm), the stand-off.
+  double u = 0.0, v = 0.0;
+  double range_mm = 0.0;
 };
 
 std::vector<ReconstructedPoint> Reconstruct(const ScanSet& scans, const ParamVector& params,

@@ -10,6 +10,39 @@
 
 namespace lpcal {
 
+BinnedDeviation BinDeviation(const std::vector<double>& x, const std::vector<double>& e,
+                             const std::vector<bool>& accepted) {
+  CHECK_EQ(x.size(), e.size());
+  CHECK_EQ(x.size(), accepted.size());
+  BinnedDeviation b;
+  double lo = 1e300, hi = -1e300;
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (!accepted[i]) continue;
+    lo = std::min(lo, x[i]);
+    hi = std::max(hi, x[i]);
+  }
+  if (!(hi >= lo)) return b;
+  b.x0 = lo;
+  b.width = std::max(hi - lo, 1e-9) / kStructureBins * (1.0 + 1e-9);  // hi in the last bin
+  std::vector<double> sum(kStructureBins, 0.0), sum2(kStructureBins, 0.0);
+  b.count.assign(kStructureBins, 0);
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (!accepted[i]) continue;
+    const int k = std::clamp(static_cast<int>((x[i] - lo) / b.width), 0, kStructureBins - 1);
+    sum[k] += e[i];
+    sum2[k] += e[i] * e[i];
+    ++b.count[k];
+  }
+  b.mean.assign(kStructureBins, std::nan(""));
+  b.std.assign(kStructureBins, std::nan(""));
+  for (int k = 0; k < kStructureBins; ++k) {
+    const double n = static_cast<double>(b.count[k]);
+    if (n > 0) b.mean[k] = sum[k] / n;
+    if (n > 1) b.std[k] = std::sqrt(std::max(0.0, (sum2[k] - n * b.mean[k] * b.mean[k]) / (n - 1)));
+  }
+  return b;
+}
+
 ReportData BuildReportData(const ScanSet& scans, const ParamVector& values,
                            const PlateGeometry& plate, double gate_mm, double cell_mm, int bins) {
   CHECK_GT(cell_mm, 0.0);
@@ -78,6 +111,35 @@ ReportData BuildReportData(const ScanSet& scans, const ParamVector& values,
   }
   m.mean.resize(sum.size());
   for (size_t k = 0; k < sum.size(); ++k) m.mean[k] = count[k] ? sum[k] / count[k] : std::nan("");
+  d.sensor_xz = scans.SensorXz();
+  std::vector<double> u(d.points.size()), v(u.size()), range(u.size());
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    u[i] = d.points[i].u;
+    v[i] = d.points[i].v;
+    range[i] = d.points[i].range_mm;
+  }
+  d.by_u = BinDeviation(u, d.deviation, d.accepted);
+  d.by_v = BinDeviation(v, d.deviation, d.accepted);
+  d.by_range = BinDeviation(range, d.deviation, d.accepted);
+  d.per_scan.assign(scans.scans.size(), ScanDeviation{});
+  std::vector<double> sum_e(scans.scans.size(), 0.0), sum_e2(sum_e.size(), 0.0),
+      sum_r(sum_e.size(), 0.0);
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    if (!d.accepted[i]) continue;
+    const size_t s = static_cast<size_t>(d.points[i].scan);
+    sum_e[s] += d.deviation[i];
+    sum_e2[s] += d.deviation[i] * d.deviation[i];
+    sum_r[s] += d.points[i].range_mm;
+    ++d.per_scan[s].points;
+  }
+  for (size_t s = 0; s < d.per_scan.size(); ++s) {
+    ScanDeviation& sd = d.per_scan[s];
+    const double n = static_cast<double>(sd.points);
+    sd.mean = n > 0 ? sum_e[s] / n : std::nan("");
+    sd.std = n > 1 ? std::sqrt(std::max(0.0, (sum_e2[s] - n * sd.mean * sd.mean) / (n - 1)))
+                   : std::nan("");
+    sd.range_mm = n > 0 ? sum_r[s] / n : std::nan("");
+  }
   return d;
 }
 

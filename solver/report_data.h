@@ -7,6 +7,12 @@
 //   deviation map the mean e in cells of cell_mm x cell_mm over the part of the plate's
 //                 footprint that the accepted points cover (NaN where no point fell), the
 //                 paper's Figure 8
+//   structure     the mean e (and its standard error, std / sqrt(n)) in kStructureBins equal
+//                 bins of the image column u, the row v and the stand-off (the point's
+//                 distance from {S}): a lens-model error shows as a curve beyond the error bars,
+//                 a robot error as scatter between scans rather than a trend
+//   per scan      each scan's accepted points: count, mean e, std, mean stand-off (a robot
+//                 error shows as steps between scans)
 #ifndef LPCAL_SOLVER_REPORT_DATA_H_
 #define LPCAL_SOLVER_REPORT_DATA_H_
 
@@ -34,12 +40,34 @@ struct DeviationMap {
   double At(int ix, int iy) const { return mean[static_cast<size_t>(iy) * nx + ix]; }
 };
 
+// The mean deviation of the accepted points in equal bins of one quantity x.
+constexpr int kStructureBins = 32;
+struct BinnedDeviation {
+  double x0 = 0.0, width = 1.0;  // bin b covers [x0 + b width, x0 + (b + 1) width)
+  std::vector<size_t> count;
+  std::vector<double> mean, std;  // NaN where count is 0 (std: where count < 2)
+};
+
+// The mean (and std) of e over the accepted points in kStructureBins equal bins of x over the
+// accepted points' range of x (the largest in the last bin).
+BinnedDeviation BinDeviation(const std::vector<double>& x, const std::vector<double>& e,
+                             const std::vector<bool>& accepted);
+
+struct ScanDeviation {
+  size_t points = 0;  // accepted
+  double mean = 0.0, std = 0.0;
+  double range_mm = 0.0;  // the mean stand-off of those points
+};
+
 struct ReportData {
   std::vector<ReconstructedPoint> points;  // plate frame
   std::vector<double> deviation;           // e per point (mm)
   std::vector<bool> accepted;
   DeviationStats stats;
   DeviationMap map;
+  BinnedDeviation by_u, by_v, by_range;  // the header's structure
+  std::vector<ScanDeviation> per_scan;   // index: scan
+  bool sensor_xz = false;                // u, v are the pairs' x, z (mm), not pixels
 };
 
 ReportData BuildReportData(const ScanSet& scans, const ParamVector& values,

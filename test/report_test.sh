@@ -2,7 +2,8 @@
 # The calibration report: `lpcal calibrate --report` on a small simulation writes one HTML
 # file that holds every section (io/report_html.h) and nothing from the network, `lpcal
 # report` writes the same from the result file, the PLY coloured by deviation is written, and
-# headless Chromium renders the report to a screenshot that is not blank.
+# headless Chromium renders the report to a screenshot that is not blank and runs the 3D
+# view's script (it draws every point it was given).
 # Usage: report_test.sh LPCAL [CHROMIUM]
 set -euo pipefail
 LPCAL=$1
@@ -17,15 +18,18 @@ fail() { echo "FAIL: $*"; exit 1; }
   --ply "$W/dev.ply" --quiet >"$W/out.txt" 2>&1 || fail "calibrate: $(tail -3 "$W/out.txt")"
 [[ -s "$W/report.html" ]] || fail "no report"
 head -c 200 "$W/dev.ply" | grep -q "^ply" || fail "no PLY"
-for id in summary parameters histogram deviation-map top-view convergence correlation gum \
-  identifiability; do
+for id in summary parameters histogram deviation-map structure per-scan cloud-3d convergence \
+  correlation gum identifiability; do
   grep -q "<section id=\"$id\">" "$W/report.html" || fail "section $id missing"
 done
 grep -q "skewness" "$W/report.html" || fail "no skewness"
 grep -q "kurtosis" "$W/report.html" || fail "no kurtosis"
 grep -q 'data:image/png;base64,iVBORw0KGgo' "$W/report.html" || fail "no inline PNG"
 if grep -Eq '(src|href)="(https?:)?//' "$W/report.html"; then fail "refers to the network"; fi
-if grep -q '<script' "$W/report.html"; then fail "holds a script"; fi
+if grep -q '<script[^>]*src' "$W/report.html"; then fail "loads a script"; fi
+[[ $(grep -c '<script' "$W/report.html") -eq 1 ]] || fail "more than the 3D view's one script"
+# 15 scans: one cloud per scan, each an inline PNG.
+[[ $(grep -o '<figcaption>scan [0-9]*' "$W/report.html" | wc -l) -eq 15 ]] || fail "not 15 clouds"
 
 # lpcal report from the files: the same sections.
 "$LPCAL" report --result "$W/result.json" --scans "$W/sim/scans.json" --out "$W/again.html" \
@@ -55,6 +59,16 @@ shot() {
 echo '<!DOCTYPE html><html><body></body></html>' >"$W/blank.html"
 shot "$W/report.html" "$W/report.png" || fail "chromium could not render the report"
 shot "$W/blank.html" "$W/blank.png" || fail "chromium could not render a blank page"
+# The 3D view's script ran: it sets data-drawn to the number of points it drew, which must be
+# the number the page says it holds.
+"$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+  --disable-background-networking --disable-component-update --disable-sync \
+  --user-data-dir="$W/profile-dom" --dump-dom "file://$W/report.html" >"$W/dom.html" 2>/dev/null ||
+  fail "chromium could not load the report"
+drawn=$(grep -o 'data-drawn="[0-9]*"' "$W/dom.html" | grep -o '[0-9]*' || true)
+held=$(grep -o '<p>[0-9]* of the [0-9]* points' "$W/report.html" | grep -o '^<p>[0-9]*' |
+  grep -o '[0-9]*' || true)
+[[ -n "$drawn" && "$drawn" == "$held" ]] || fail "the 3D view drew '$drawn' points, holds '$held'"
 report_size=$(stat -c %s "$W/report.png")
 blank_size=$(stat -c %s "$W/blank.png")
 echo "screenshot: report $report_size bytes, blank page $blank_size bytes"
