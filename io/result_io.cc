@@ -386,6 +386,13 @@ void WriteTruthFile(const SimulationOptions& o, const SimulationStats& st,
                          {"off_plate", st.off_plate},
                          {"off_image", st.off_image},
                          {"ambiguous", st.ambiguous}};
+  if (o.arm) {  // model/arm.h
+    truth["simulation"]["arm"] = {{"cell_seed", o.arm_cell_seed},
+                                  {"joint_offset_deg", o.arm_errors.joint_offset_deg},
+                                  {"link_mm", o.arm_errors.link_mm},
+                                  {"twist_deg", o.arm_errors.twist_deg},
+                                  {"joint_noise_deg", o.arm_errors.joint_noise_deg}};
+  }
   truth["note"] =
       "dev_mm is the gated exact-plate DEV of the simulated (noisy) data at the true "
       "parameters";

@@ -72,13 +72,14 @@ SimulationOptions PresetOptions(const std::string& preset) {
     o.robot_translation_mm = 0.01;
     o.robot_rotation_deg = 0.001;
     o.robot_jitter_mm = 0.002;
-  } else if (preset == "detection-only") {
+  } else if (preset == "detection-only" || preset == "arm") {
     o.robot_translation_mm = 0.0;
     o.robot_rotation_deg = 0.0;
     o.robot_jitter_mm = 0.0;
+    o.arm = preset == "arm";
   } else {
     throw std::invalid_argument("unknown preset '" + preset +
-                                "' (known: paper, cnc, detection-only)");
+                                "' (known: paper, cnc, detection-only, arm)");
   }
   return o;
 }
@@ -94,6 +95,13 @@ std::string SimulationOptions::Check() const {
   if (!(sigma_v_px >= 0.0) || !(robot_translation_mm >= 0.0) || !(robot_rotation_deg >= 0.0) ||
       !(robot_jitter_mm >= 0.0)) {
     err << "noise levels must be >= 0; ";
+  }
+  if (arm && (robot_translation_mm != 0.0 || robot_rotation_deg != 0.0 || robot_jitter_mm != 0.0)) {
+    err << "the arm's error replaces the per-scan rigid error, which must then be 0; ";
+  }
+  if (arm && !(arm_errors.joint_offset_deg >= 0.0 && arm_errors.link_mm >= 0.0 &&
+               arm_errors.twist_deg >= 0.0 && arm_errors.joint_noise_deg >= 0.0)) {
+    err << "the arm's errors must be >= 0; ";
   }
   if (!(outlier_fraction >= 0.0 && outlier_fraction <= 1.0) ||
       !(dropout_fraction >= 0.0 && dropout_fraction <= 1.0)) {
@@ -442,6 +450,32 @@ SimulationOutput Simulate(const SimulationOptions& o) {
           Compose(Compose(base_from_plate, plate_from_sensor), sensor_from_flange);
     }
   }
+  // A 6-axis arm: the planned poses are recorded, the arm takes the flange elsewhere.
+  std::vector<std::vector<Rigid3<double>>> recorded;
+  if (o.arm) {
+    recorded = out.true_poses;
+    const Arm nominal = GenericArm();
+    std::mt19937_64 cell_rng(o.arm_cell_seed);
+    const Arm actual = PerturbedArm(nominal, o.arm_errors, cell_rng);
+    std::mt19937_64 joint_rng(o.seed ^ 0x9e3779b97f4a7c15ULL);  // apart from the noise's
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (int s = 0; s < n_scans; ++s) {
+      const Rigid3<double>& first = recorded[s][0];
+      // The elbow-up branch with the wrist bent (model/arm.h), then each profile's solution
+      // from the one before (the joints move continuously along the scan).
+      JointAngles q = {std::atan2(first.t[1], first.t[0]) / kDegToRad, -40.0, 40.0, 0.0, 60.0, 0.0};
+      for (int i = 0; i < n_prof; ++i) {
+        if (!InverseKinematics(nominal, recorded[s][i], &q)) {
+          throw std::invalid_argument("the arm cannot reach scan " + std::to_string(s) +
+                                      ", profile " + std::to_string(i));
+        }
+        WrapJointAngles(&q);
+        JointAngles moved = q;
+        for (double& a : moved) a += o.arm_errors.joint_noise_deg * normal(joint_rng);
+        out.true_poses[s][i] = ForwardKinematics(actual, moved);
+      }
+    }
+  }
 
   // Physics, in parallel over profiles; each profile's result has its own slot.
   std::vector<ProfileResult> results(static_cast<size_t>(n_scans) * n_prof);
@@ -483,11 +517,15 @@ SimulationOutput Simulate(const SimulationOptions& o) {
     RotationFromXyzFixedDeg(offset[3], offset[4], offset[5], error_rotation.R);
     for (int i = 0; i < n_prof; ++i) {
       Rigid3<double>& pose = scan.base_from_flange[i];
-      const Rigid3<double> base_from_sensor = Compose(out.true_poses[s][i], flange_from_sensor);
-      Rigid3<double> recorded = Compose(error_rotation, base_from_sensor);
-      for (int j = 0; j < 3; ++j) recorded.t[j] = base_from_sensor.t[j] + offset[j];
-      pose = Compose(recorded, sensor_from_flange);
-      for (int j = 0; j < 3; ++j) pose.t[j] += o.robot_jitter_mm * normal(rng);
+      if (o.arm) {
+        pose = recorded[s][i];
+      } else {
+        const Rigid3<double> base_from_sensor = Compose(out.true_poses[s][i], flange_from_sensor);
+        Rigid3<double> with_error = Compose(error_rotation, base_from_sensor);
+        for (int j = 0; j < 3; ++j) with_error.t[j] = base_from_sensor.t[j] + offset[j];
+        pose = Compose(with_error, sensor_from_flange);
+        for (int j = 0; j < 3; ++j) pose.t[j] += o.robot_jitter_mm * normal(rng);
+      }
       const ProfileResult& r = results[static_cast<size_t>(s) * n_prof + i];
       double* row = scan.Profile(i, W);
       for (int c = 0; c < W; ++c) {

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "model/arm.h"
 #include "model/parameters.h"
 #include "model/plate.h"
 #include "model/pose.h"
@@ -61,6 +62,13 @@ struct SimulationOptions {
   double outlier_fraction = 0.0;
   double outlier_amplitude_px = 20.0;
   double dropout_fraction = 0.0;
+  // The robot's error from a 6-axis arm (model/arm.h) in place of the per-scan rigid error
+  // above (then 0): the poses recorded are the planned ones, the true ones where
+  // GenericArm() perturbed by arm_errors (drawn from arm_cell_seed) takes the flange when its
+  // controller solves the planned pose with the nominal kinematics (joint noise from `seed`).
+  bool arm = false;
+  ArmErrors arm_errors;
+  uint64_t arm_cell_seed = 1;
   uint64_t seed = 1;
   int threads = 0;  // 0: all cores
 
@@ -72,7 +80,8 @@ struct SimulationOptions {
 ParamVector PaperTruth();
 // 3 stand-offs x 5 orientations (docs/model.md).
 std::vector<ScanPlanEntry> PaperScanPlan();
-// Presets: "paper", "cnc", "detection-only". Throws std::invalid_argument for others.
+// Presets: "paper", "cnc", "detection-only", "arm" (the paper's detection noise, the robot's
+// error from a 6-axis arm). Throws std::invalid_argument for others.
 SimulationOptions PresetOptions(const std::string& preset);
 
 struct SimulationStats {

@@ -30,9 +30,13 @@ SimulationConfig ConfigForSimulation(const SimulationOptions& o, const ScanSet& 
   for (int i = kPlateOffset; i < kNumParams; ++i) {
     config.values[i] = o.truth[i] + (DefaultParamValues()[i] - paper[i]);
   }
-  config.uncertainty.u_robot_mm = o.robot_translation_mm;
-  config.uncertainty.u_robot_deg = o.robot_rotation_deg;
-  config.uncertainty.u_jitter_mm = o.robot_jitter_mm;
+  // The simulated robot's accuracy (per-scan rigid error), or for a 6-axis arm (which has no
+  // such numbers) the defaults a user who does not know better states.
+  if (!o.arm) {
+    config.uncertainty.u_robot_mm = o.robot_translation_mm;
+    config.uncertainty.u_robot_deg = o.robot_rotation_deg;
+    config.uncertainty.u_jitter_mm = o.robot_jitter_mm;
+  }
   const Observations obs = BuildObservations(scans, config.clip, config.reduction);
   out.dev_truth_mm = ExactDev(obs, o.truth, config).dev_mm;
   config.dev_max_mm = std::max(config.dev_max_mm, std::ceil(120.0 * out.dev_truth_mm) / 100.0);

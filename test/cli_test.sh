@@ -19,6 +19,14 @@ expect_msg() {  # pattern description
 
 expect_exit 0 "simulate" "$LPCAL" simulate --preset detection-only --profiles 20 --out-dir "$WORK"
 for f in scans.json truth.json config.json; do [ -s "$WORK/$f" ] || fail "simulate did not write $f"; done
+# A 6-axis arm's error (model/arm.h): its cell recorded in the truth; its flags on another
+# preset are a usage error.
+expect_exit 0 "simulate arm" "$LPCAL" simulate --preset arm --profiles 3 --cell-seed 4 \
+  --out-dir "$WORK/arm"
+grep -q '"cell_seed": 4' "$WORK/arm/truth.json" || fail "simulate arm: no cell in the truth"
+expect_exit 2 "simulate cell-seed on paper" "$LPCAL" simulate --preset paper --cell-seed 4 \
+  --out-dir "$WORK/arm2"
+expect_msg "apply to --preset arm only" "simulate cell-seed on paper"
 expect_exit 0 "calibrate" "$LPCAL" calibrate --scans "$WORK/scans.json" --config "$WORK/config.json" \
   --out "$WORK/result.json" --truth "$WORK/truth.json"
 grep -q '"format": "lpcal-result/1"' "$WORK/result.json" || fail "result format"

@@ -18,42 +18,50 @@
 namespace lpcal {
 
 int RunSimulate(int argc, char** argv) {
-  Args args("simulate",
-            "Simulates scans of the grooved reference plate with the paper's set-up: the laser\n"
-            "sheet traced onto the exact plate, imaged through the distorted pinhole camera, then\n"
-            "detection noise and robot pose error. Writes the scans (lpcal-scans/1), the true\n"
-            "parameters (truth.json, lpcal-result/1) and an initial configuration (Table A1\n"
-            "initial values; theta, cU, cV, k2, dU, dV fixed at the truth; lpcal-config/1).",
-            {{"preset", "NAME",
-              "paper | cnc | detection-only (robot error 0.1 mm / 0.01 mm / none)", "paper"},
-             {"seed", "N", "seed of every random choice", "1"},
-             {"profiles", "N", "profiles per scan (426 = the paper's full density)", "426"},
-             {"out-dir", "DIR", "folder for scans.json, truth.json, config.json", "."},
-             {"scans", "FILE", "scans file (default DIR/scans.json)", ""},
-             {"truth", "FILE", "truth file (default DIR/truth.json)", ""},
-             {"config", "FILE", "initial configuration (default DIR/config.json)", ""},
-             {"sigma-v", "PX", "detection noise on v (std)", ""},
-             {"outliers", "FRACTION", "share of gross outliers (v moved by up to +-20 px)", "0"},
-             {"dropouts", "FRACTION", "share of detections dropped", "0"},
-             {"plate-pose", "X,Y,Z,RX,RY,RZ",
-              "the plate's true pose base_from_plate (mm, deg; default: the paper's)", ""},
-             {"hand-eye", "X,Y,Z,RX,RY,RZ",
-              "the sensor's true pose in the flange flange_from_sensor (mm, deg; default: the "
-              "paper's; the configuration's start stays Table A1's, as after a remount)",
-              ""},
-             {"standoff-shift", "MM",
-              "added to the paper plan's stand-offs (75, 100, 125 mm) of every scan", "0"},
-             {"pose-convention", "NAME",
-              "the robot poses' convention in the scans file (docs/formats.md)", "xyz_fixed_deg"},
-             {"points", "FORM",
-              "image_v (a camera's sub-pixel rows) or sensor_xz (a factory-calibrated "
-              "profilometer's [x, z] pairs, docs/formats.md)",
-              "image_v"},
-             {"factory-scale-error", "EX,EZ",
-              "sensor_xz: the factory calibration's relative scale errors of x and z (e.g. "
-              "0.001,-0.002); the truth's sx, sz are 1/(1+EX), 1/(1+EZ)",
-              "0,0"},
-             {"threads", "N", "threads for the ray tracing (0: all cores)", "0"}});
+  Args args(
+      "simulate",
+      "Simulates scans of the grooved reference plate with the paper's set-up: the laser\n"
+      "sheet traced onto the exact plate, imaged through the distorted pinhole camera, then\n"
+      "detection noise and robot pose error. Writes the scans (lpcal-scans/1), the true\n"
+      "parameters (truth.json, lpcal-result/1) and an initial configuration (Table A1\n"
+      "initial values; theta, cU, cV, k2, dU, dV fixed at the truth; lpcal-config/1).",
+      {{"preset", "NAME",
+        "paper | cnc | detection-only | arm (robot error 0.1 mm / 0.01 mm / none / a "
+        "6-axis arm's kinematic errors, model/arm.h)",
+        "paper"},
+       {"cell-seed", "N", "arm: the seed of the cell's kinematic errors (default: --seed)", ""},
+       {"arm-errors", "OFFSET,LINK,TWIST,NOISE",
+        "arm: the std of the joint zero offsets (deg), link lengths (mm) and twists (deg), "
+        "drawn once per cell, and of the joint noise per pose (deg)",
+        "0.01,0.1,0.01,0.0005"},
+       {"seed", "N", "seed of every random choice", "1"},
+       {"profiles", "N", "profiles per scan (426 = the paper's full density)", "426"},
+       {"out-dir", "DIR", "folder for scans.json, truth.json, config.json", "."},
+       {"scans", "FILE", "scans file (default DIR/scans.json)", ""},
+       {"truth", "FILE", "truth file (default DIR/truth.json)", ""},
+       {"config", "FILE", "initial configuration (default DIR/config.json)", ""},
+       {"sigma-v", "PX", "detection noise on v (std)", ""},
+       {"outliers", "FRACTION", "share of gross outliers (v moved by up to +-20 px)", "0"},
+       {"dropouts", "FRACTION", "share of detections dropped", "0"},
+       {"plate-pose", "X,Y,Z,RX,RY,RZ",
+        "the plate's true pose base_from_plate (mm, deg; default: the paper's)", ""},
+       {"hand-eye", "X,Y,Z,RX,RY,RZ",
+        "the sensor's true pose in the flange flange_from_sensor (mm, deg; default: the "
+        "paper's; the configuration's start stays Table A1's, as after a remount)",
+        ""},
+       {"standoff-shift", "MM",
+        "added to the paper plan's stand-offs (75, 100, 125 mm) of every scan", "0"},
+       {"pose-convention", "NAME",
+        "the robot poses' convention in the scans file (docs/formats.md)", "xyz_fixed_deg"},
+       {"points", "FORM",
+        "image_v (a camera's sub-pixel rows) or sensor_xz (a factory-calibrated "
+        "profilometer's [x, z] pairs, docs/formats.md)",
+        "image_v"},
+       {"factory-scale-error", "EX,EZ",
+        "sensor_xz: the factory calibration's relative scale errors of x and z (e.g. "
+        "0.001,-0.002); the truth's sx, sz are 1/(1+EX), 1/(1+EZ)",
+        "0,0"},
+       {"threads", "N", "threads for the ray tracing (0: all cores)", "0"}});
   if (!args.Parse(argc, argv)) return 0;
   SimulationOptions o;
   try {
@@ -62,6 +70,14 @@ int RunSimulate(int argc, char** argv) {
     throw UsageError(std::string("--preset: ") + e.what());
   }
   o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  o.arm_cell_seed =
+      args.Has("cell-seed") ? static_cast<uint64_t>(args.GetInt("cell-seed")) : o.seed;
+  if ((args.Has("cell-seed") || args.Has("arm-errors")) && !o.arm) {
+    throw UsageError("--cell-seed and --arm-errors apply to --preset arm only");
+  }
+  const std::vector<double> arm_errors = ParseNumberList(args.Get("arm-errors"), "--arm-errors");
+  if (arm_errors.size() != 4) throw UsageError("--arm-errors needs 4 numbers");
+  o.arm_errors = {arm_errors[0], arm_errors[1], arm_errors[2], arm_errors[3]};
   // A pose flag's six numbers into the truth at `offset`.
   auto read_pose = [&](const std::string& flag, int offset) {
     if (!args.Has(flag)) return;
