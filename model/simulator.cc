@@ -91,7 +91,11 @@ std::string SimulationOptions::Check() const {
   if (width < 2 || height < 2) err << "image size must be at least 2 x 2; ";
   if (profiles_per_scan < 1) err << "profiles per scan must be >= 1; ";
   if (!(step_mm > 0.0)) err << "profile step must be > 0; ";
-  if (plan.empty()) err << "the scan plan is empty; ";
+  if (plan.empty() && poses.empty()) err << "the scan plan is empty; ";
+  if (!poses.empty() && scan_ids.size() != poses.size()) err << "one id per scan of poses; ";
+  for (const std::vector<Rigid3<double>>& scan : poses) {
+    if (scan.empty()) err << "a scan of poses has no profile; ";
+  }
   if (!(sigma_v_px >= 0.0) || !(robot_translation_mm >= 0.0) || !(robot_rotation_deg >= 0.0) ||
       !(robot_jitter_mm >= 0.0)) {
     err << "noise levels must be >= 0; ";
@@ -424,10 +428,15 @@ SimulationOutput Simulate(const SimulationOptions& o) {
   SimulationOutput out;
   out.scans.width = o.width;
   out.scans.height = o.height;
-  const int n_scans = static_cast<int>(o.plan.size());
-  const int n_prof = o.profiles_per_scan;
-  out.true_poses.assign(n_scans, std::vector<Rigid3<double>>(n_prof));
-  for (int s = 0; s < n_scans; ++s) {
+  const bool given = !o.poses.empty();
+  const int n_scans = static_cast<int>(given ? o.poses.size() : o.plan.size());
+  out.true_poses.assign(n_scans, std::vector<Rigid3<double>>(o.profiles_per_scan));
+  if (given) out.true_poses = o.poses;
+  // Profile k of scan s is results[first[s] + k].
+  std::vector<size_t> first(n_scans + 1, 0);
+  for (int s = 0; s < n_scans; ++s) first[s + 1] = first[s] + out.true_poses[s].size();
+  for (int s = 0; s < n_scans && !given; ++s) {
+    const int n_prof = o.profiles_per_scan;
     const ScanPlanEntry& e = o.plan[s];
     double rx[9], ry[9], flip[9];
     const double zero = 0.0;
@@ -464,7 +473,7 @@ SimulationOutput Simulate(const SimulationOptions& o) {
       // The elbow-up branch with the wrist bent (model/arm.h), then each profile's solution
       // from the one before (the joints move continuously along the scan).
       JointAngles q = {std::atan2(first.t[1], first.t[0]) / kDegToRad, -40.0, 40.0, 0.0, 60.0, 0.0};
-      for (int i = 0; i < n_prof; ++i) {
+      for (size_t i = 0; i < recorded[s].size(); ++i) {
         if (!InverseKinematics(nominal, recorded[s][i], &q)) {
           throw std::invalid_argument("the arm cannot reach scan " + std::to_string(s) +
                                       ", profile " + std::to_string(i));
@@ -478,12 +487,13 @@ SimulationOutput Simulate(const SimulationOptions& o) {
   }
 
   // Physics, in parallel over profiles; each profile's result has its own slot.
-  std::vector<ProfileResult> results(static_cast<size_t>(n_scans) * n_prof);
+  std::vector<ProfileResult> results(first[n_scans]);
   const Rigid3<double> plate_from_base = Inverse(base_from_plate);
   std::atomic<size_t> next{0};
   auto worker = [&]() {
     for (size_t k = next++; k < results.size(); k = next++) {
-      const size_t s = k / n_prof, i = k % n_prof;
+      const size_t s = std::upper_bound(first.begin(), first.end(), k) - first.begin() - 1;
+      const size_t i = k - first[s];
       const Rigid3<double>& base_from_flange = out.true_poses[s][i];
       const Rigid3<double> plate_from_camera =
           Compose(Compose(Compose(plate_from_base, base_from_flange), flange_from_sensor),
@@ -505,9 +515,10 @@ SimulationOutput Simulate(const SimulationOptions& o) {
   SimulationStats& st = out.stats;
   for (int s = 0; s < n_scans; ++s) {
     Scan scan;
-    scan.id = o.plan[s].id;
+    const size_t n_prof = out.true_poses[s].size();
+    scan.id = given ? o.scan_ids[s] : o.plan[s].id;
     scan.base_from_flange.resize(n_prof);
-    scan.v.assign(static_cast<size_t>(n_prof) * W, std::nan(""));
+    scan.v.assign(n_prof * W, std::nan(""));
     // The scan's rigid error, as the sensor (the robot's tool point) sees it: a rotation
     // about the sensor's origin (base axes) and a translation.
     double offset[6] = {0, 0, 0, 0, 0, 0};
@@ -515,7 +526,7 @@ SimulationOutput Simulate(const SimulationOptions& o) {
     for (int j = 3; j < 6; ++j) offset[j] = o.robot_rotation_deg * normal(rng);
     Rigid3<double> error_rotation{};
     RotationFromXyzFixedDeg(offset[3], offset[4], offset[5], error_rotation.R);
-    for (int i = 0; i < n_prof; ++i) {
+    for (size_t i = 0; i < n_prof; ++i) {
       Rigid3<double>& pose = scan.base_from_flange[i];
       if (o.arm) {
         pose = recorded[s][i];
@@ -526,7 +537,7 @@ SimulationOutput Simulate(const SimulationOptions& o) {
         pose = Compose(with_error, sensor_from_flange);
         for (int j = 0; j < 3; ++j) pose.t[j] += o.robot_jitter_mm * normal(rng);
       }
-      const ProfileResult& r = results[static_cast<size_t>(s) * n_prof + i];
+      const ProfileResult& r = results[first[s] + i];
       double* row = scan.Profile(i, W);
       for (int c = 0; c < W; ++c) {
         ++st.columns;

@@ -69,6 +69,11 @@ struct SimulationOptions {
   bool arm = false;
   ArmErrors arm_errors;
   uint64_t arm_cell_seed = 1;
+  // Explicit flange poses (base_from_flange) per scan and profile, with the scans' ids: used
+  // instead of `plan`, profiles_per_scan and step_mm when not empty (a plan's prediction from
+  // a scans file's poses, solver/plan.h).
+  std::vector<std::vector<Rigid3<double>>> poses;
+  std::vector<std::string> scan_ids;
   uint64_t seed = 1;
   int threads = 0;  // 0: all cores
 

@@ -56,6 +56,16 @@ expect_exit 2 "auto on five" "$LPCAL" calibrate --scans "$WORK/scans.json" --con
   --out "$WORK/r-auto5.json"
 grep -q 'goes on all six parameters of a pose or on none' "$WORK/err" || fail "auto on five not named"
 [ ! -e "$WORK/r-auto5.json" ] || fail "refused auto config wrote a result"
+# plan: the poses of the scans, the configuration's nominal cell; a predicted std per free
+# parameter; an "auto" configuration has no nominal cell: refused, nothing written.
+expect_exit 0 "plan" "$LPCAL" plan --scans "$WORK/scans.json" --config "$WORK/config.json" \
+  --out "$WORK/plan.json"
+grep -q '"format": "lpcal-plan/1"' "$WORK/plan.json" || fail "plan: not lpcal-plan/1"
+grep -Eq '^f +mm +[0-9.e-]+' "$WORK/out" || fail "plan did not print f's std"
+expect_exit 2 "plan auto" "$LPCAL" plan --scans "$WORK/scans.json" --config "$WORK/auto.json" \
+  --out "$WORK/plan-auto.json"
+expect_msg 'a plan needs their nominal values' "plan auto"
+[ ! -e "$WORK/plan-auto.json" ] || fail "refused plan wrote a file"
 expect_exit 0 "init-config auto" "$LPCAL" init-config --auto-start both --out "$WORK/init-auto.json"
 [ "$(grep -c '"value": "auto"' "$WORK/init-auto.json")" = 12 ] || fail "init-config --auto-start"
 expect_exit 2 "init-config bad auto" "$LPCAL" init-config --auto-start some --out "$WORK/init-bad.json"

@@ -9,6 +9,7 @@
 
 #include "io/config_io.h"
 #include "io/input_error.h"
+#include "io/plan_io.h"
 #include "io/png_encode.h"
 #include "io/pose_convention.h"
 #include "io/result_io.h"
@@ -469,6 +470,56 @@ TEST(ResultIoTest, RecordReadsBackWhatWasWritten) {
     EXPECT_NE(std::string(e.what()).find("solver.method: must be \"lm\" or \"powell\""),
               std::string::npos)
         << e.what();
+  }
+}
+
+// A plan written and read back: poses in a convention with its own numbers (kuka_abc:
+// Rz(A) Ry(B) Rx(C)), each to 1e-12 mm and 1e-12 (rotation matrix entries), the std per
+// free parameter, null where undetermined; a malformed pose names its place.
+TEST(PlanIoTest, WritesAndReadsBack) {
+  PlanRecord p;
+  p.convention = PoseConvention::kKukaAbc;
+  p.scan_ids = {"a", "b"};
+  const double pose[6] = {100.0, 1200.5, -30.25, 12.0, -7.5, 170.0};
+  const Rigid3<double> T = RigidFromPose(pose);
+  p.poses = {{T, T}, {T}};
+  p.predicted_std.fill(std::nan(""));
+  p.predicted_std_robot = p.predicted_std_independent = p.predicted_std;
+  p.predicted_std[kF] = p.predicted_std_robot[kF] = 0.08;
+  p.predicted_std_independent[kF] = 0.0007;
+  p.undetermined = {"theta"};
+  p.sigma_v_px = 0.1;
+  p.expected_dev_mm = 0.127;
+  p.warnings = {"w"};
+  const std::string path = testing::TempDir() + "/plan_test.json";
+  WritePlanFile(p, path);
+  const PlanRecord back = ReadPlanFile(path);
+  EXPECT_EQ(back.convention, PoseConvention::kKukaAbc);
+  EXPECT_EQ(back.scan_ids, p.scan_ids);
+  ASSERT_EQ(back.poses.size(), 2u);
+  ASSERT_EQ(back.poses[0].size(), 2u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(back.poses[1][0].t[k], T.t[k], 1e-12);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(back.poses[1][0].R[k], T.R[k], 1e-12);
+  EXPECT_EQ(back.predicted_std[kF], 0.08);
+  EXPECT_EQ(back.predicted_std_independent[kF], 0.0007);
+  EXPECT_TRUE(std::isnan(back.predicted_std[kTheta]));  // written null: undetermined
+  EXPECT_TRUE(std::isnan(back.predicted_std[kL]));      // not free: not written
+  EXPECT_EQ(back.expected_dev_mm, 0.127);
+  EXPECT_EQ(back.warnings, p.warnings);
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"theta\": null"), std::string::npos);
+  const std::string bad_path = testing::TempDir() + "/plan_bad.json";
+  {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+    j["scans"][1]["poses"][0].erase(5);  // five numbers
+    std::ofstream(bad_path) << j.dump();
+  }
+  try {
+    ReadPlanFile(bad_path);
+    FAIL() << "no error for a five-number pose";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scans[1].poses[0]"), std::string::npos) << e.what();
   }
 }
 

@@ -9,6 +9,7 @@ const std::vector<Command>& CommandTable() {
       {"simulate", "simulate scans of the reference plate (the paper's set-up)", &RunSimulate},
       {"import", "a scans file from a profilometer's profile export and the robot's poses",
        &RunImport},
+      {"plan", "predict each parameter's uncertainty from robot poses, before scanning", &RunPlan},
       {"calibrate", "calibrate intrinsics, hand-eye and plate pose from scans", &RunCalibrate},
       {"locate", "fit a plate's pose with a finished calibration (is the cell calibrated?)",
        &RunLocate},

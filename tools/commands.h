@@ -44,6 +44,7 @@ void WriteCalibrationReport(const ResultRecord& result, const ScanSet& scans,
 int RunInitConfig(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 int RunImport(int argc, char** argv);
+int RunPlan(int argc, char** argv);
 
 // The parameter table: name, unit, initial, final, std (the result's estimate), [truth,
 // final - truth], free or fixed.
