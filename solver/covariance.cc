@@ -32,6 +32,40 @@ void AppendRows(const Eigen::MatrixXd& rows, Eigen::MatrixXd* R) {
   *R = qr.matrixQR().topRows(R->cols()).triangularView<Eigen::Upper>();
 }
 
+// One profile's residuals r (plain squares; the loss decides what each point counts for) and
+// their Jacobian over the three blocks at `parameters`, the detection form's scales s_i held
+// at them; with `with_slopes` the s_i = de/dv in either form (the detection noise's weight:
+// the height residual moves by the same e' delta to first order). Buffers reused across calls.
+struct ProfileEvaluation {
+  RowJ j0, j1, j2;
+  std::vector<double> r, scales;
+  // Row i of J over every kNumParams column.
+  Eigen::Matrix<double, P, 1> Row(int i) const {
+    Eigen::Matrix<double, P, 1> a;
+    a.segment<kNumIntrinsics>(kIntrinsicOffset) = j0.row(i).transpose();
+    a.segment<kPoseSize>(kHandEyeOffset) = j1.row(i).transpose();
+    a.segment<kPoseSize>(kPlateOffset) = j2.row(i).transpose();
+    return a;
+  }
+};
+
+void EvaluateProfile(const Observations& obs, const ProfileObservation& po,
+                     const PlateGeometry& plate, const PlateSurface& surface, ResidualForm form,
+                     const double* const parameters[3], bool with_slopes, ProfileEvaluation* out) {
+  const int n = static_cast<int>(po.end - po.begin);
+  const bool detection = form == ResidualForm::kDetection;
+  out->scales.resize(n);
+  const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(
+      obs, po, plate, surface, PointLoss::Squared(), detection ? out->scales.data() : nullptr));
+  if (detection || with_slopes) cost->DetectionScales(parameters, out->scales.data());
+  out->r.resize(n);
+  out->j0.resize(n, kNumIntrinsics);
+  out->j1.resize(n, kPoseSize);
+  out->j2.resize(n, kPoseSize);
+  double* jacobians[3] = {out->j0.data(), out->j1.data(), out->j2.data()};
+  CHECK(cost->Evaluate(parameters, out->r.data(), jacobians));
+}
+
 // One scan's share of the sums (deterministic: its profiles in order).
 struct ScanSums {
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
@@ -59,27 +93,15 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   const double* parameters[3] = {intr, he, pl};
   const Rigid3<double> flange_from_sensor = RigidFromPose(he);
   const SensorTrig<double> trig = SensorTrigOf(intr);
-  RowJ j0, j1, j2;
+  ProfileEvaluation pe;
+  const std::vector<double>& r = pe.r;
+  const std::vector<double>& scales = pe.scales;
   Eigen::MatrixXd accepted;  // the profile's accepted rows of J
-  std::vector<double> r, scales;
   const bool detection = form == ResidualForm::kDetection;
   for (size_t k : profiles) {
     const ProfileObservation& po = obs.profiles[k];
     const int n = static_cast<int>(po.end - po.begin);
-    scales.resize(n);
-    // The raw residuals e and slopes de/dp; the loss decides below what each point counts for.
-    const std::unique_ptr<ProfileCost> owned(ProfileCost::Of(
-        obs, po, plate, surface, PointLoss::Squared(), detection ? scales.data() : nullptr));
-    const ProfileCost& cost = *owned;
-    // s_i: the detection form's scale, and in either form the weight of the detection noise
-    // (de/dv at the root; the height residual moves by the same e' delta to first order).
-    cost.DetectionScales(parameters, scales.data());
-    r.resize(n);
-    j0.resize(n, kNumIntrinsics);
-    j1.resize(n, kPoseSize);
-    j2.resize(n, kPoseSize);
-    double* jacobians[3] = {j0.data(), j1.data(), j2.data()};
-    CHECK(cost.Evaluate(parameters, r.data(), jacobians));
+    EvaluateProfile(obs, po, plate, surface, form, parameters, true, &pe);
     // dr/dg of the stated plate tolerances, by central differences (same scales s_i).
     std::array<std::vector<double>, kNumPlateTolerances> dr_dg;
     for (int g = 0; g < kNumPlateTolerances; ++g) {
@@ -88,7 +110,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       for (const auto& [sign, out_r] : {std::pair{1.0, &up}, std::pair{-1.0, &down}}) {
         const std::unique_ptr<ProfileCost> moved(
             ProfileCost::Of(obs, po, PlateWithTolerance(plate, g, sign * kPlateStepMm), surface,
-                            PointLoss::Squared(), detection ? scales.data() : nullptr));
+                            PointLoss::Squared(), detection ? pe.scales.data() : nullptr));
         CHECK(moved->Evaluate(parameters, out_r->data(), nullptr));
       }
       dr_dg[g].resize(n);
@@ -105,10 +127,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       const bool inside =
           loss.kind == PointLoss::Kind::kSquared || (gated ? e < loss.scale : e <= c);
       if (!inside && (gated || !std::isfinite(r[i]))) continue;  // no residual, no slope
-      Eigen::Matrix<double, P, 1> a;
-      a.segment<kNumIntrinsics>(kIntrinsicOffset) = j0.row(i).transpose();
-      a.segment<kPoseSize>(kHandEyeOffset) = j1.row(i).transpose();
-      a.segment<kPoseSize>(kPlateOffset) = j2.row(i).transpose();
+      const Eigen::Matrix<double, P, 1> a = pe.Row(i);
       if (!inside) {  // Huber beyond c: a constant pull psi = c sign(e), no slope (psi' = 0)
         out->O.noalias() += c * c * a * a.transpose();
         ++out->pulled;
@@ -208,31 +227,16 @@ Eigen::MatrixXd SquareRootInformation(const Observations& obs, const ParamVector
   // thread count.
   std::vector<Eigen::MatrixXd> per_profile(obs.profiles.size());
   ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
-    RowJ j0, j1, j2;
-    std::vector<double> r, scales;
+    ProfileEvaluation pe;
     for (size_t k = begin; k < end; ++k) {
       if (k % stride != 0) continue;
       const ProfileObservation& po = obs.profiles[k];
       const int n = static_cast<int>(po.end - po.begin);
-      const bool detection = form == ResidualForm::kDetection;
-      scales.resize(n);
-      const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(
-          obs, po, plate, surface, PointLoss::Squared(), detection ? scales.data() : nullptr));
-      if (detection) cost->DetectionScales(parameters, scales.data());
-      r.resize(n);
-      j0.resize(n, kNumIntrinsics);
-      j1.resize(n, kPoseSize);
-      j2.resize(n, kPoseSize);
-      double* jacobians[3] = {j0.data(), j1.data(), j2.data()};
-      CHECK(cost->Evaluate(parameters, r.data(), jacobians));
+      EvaluateProfile(obs, po, plate, surface, form, parameters, false, &pe);
       Eigen::MatrixXd rows(n, P);
       int used = 0;
       for (int i = 0; i < n; ++i) {
-        if (!std::isfinite(r[i])) continue;
-        rows.block<1, kNumIntrinsics>(used, kIntrinsicOffset) = j0.row(i);
-        rows.block<1, kPoseSize>(used, kHandEyeOffset) = j1.row(i);
-        rows.block<1, kPoseSize>(used, kPlateOffset) = j2.row(i);
-        ++used;
+        if (std::isfinite(pe.r[i])) rows.row(used++) = pe.Row(i).transpose();
       }
       per_profile[k] = Eigen::MatrixXd::Zero(P, P);
       AppendRows(rows.topRows(used), &per_profile[k]);

@@ -39,12 +39,7 @@ std::vector<GaugeHold> FindGauge(const Eigen::MatrixXd& R, const ParamFlags& fre
     GaugeHold hold;
     hold.relative = relative;
     hold.null = relative < svd_threshold;
-    for (int a = 0; a < p; ++a) {
-      const double v = svd.matrixV()(a, p - 1);
-      if (std::abs(v) >= kDirectionComponent) hold.components.push_back({params[a], v});
-    }
-    std::sort(hold.components.begin(), hold.components.end(),
-              [](const auto& x, const auto& y) { return std::abs(x.second) > std::abs(y.second); });
+    hold.components = DirectionComponents(svd.matrixV().col(p - 1), params);
     for (int q : prefer) {
       for (const auto& [param, v] : hold.components) {
         if (param == q && hold.param < 0) hold.param = q;

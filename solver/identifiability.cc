@@ -18,6 +18,17 @@ int FixPreference(int param) {
 
 }  // namespace
 
+std::vector<std::pair<int, double>> DirectionComponents(const Eigen::VectorXd& v,
+                                                        const std::vector<int>& params) {
+  std::vector<std::pair<int, double>> out;
+  for (size_t a = 0; a < params.size(); ++a) {
+    if (std::abs(v[a]) >= kDirectionComponent) out.push_back({params[a], v[a]});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const auto& x, const auto& y) { return std::abs(x.second) > std::abs(y.second); });
+  return out;
+}
+
 int RecommendFix(const std::vector<std::pair<int, double>>& components) {
   int best = -1;
   for (const auto& [param, v] : components) {
@@ -43,12 +54,7 @@ Identifiability AnalyzeIdentifiability(const CovarianceEstimate& c,
     d.singular_value = sv[k];
     d.relative = rel;
     d.null = rel < options.svd_threshold;
-    for (int a = 0; a < p; ++a) {
-      const double v = c.singular_vectors(a, k);
-      if (std::abs(v) >= kDirectionComponent) d.components.push_back({c.params[a], v});
-    }
-    std::sort(d.components.begin(), d.components.end(),
-              [](const auto& x, const auto& y) { return std::abs(x.second) > std::abs(y.second); });
+    d.components = DirectionComponents(c.singular_vectors.col(k), c.params);
     const int best = RecommendFix(d.components);
     d.recommend_fix = best;
     if (best >= 0 && std::find(out.recommend_fix.begin(), out.recommend_fix.end(), best) ==

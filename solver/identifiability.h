@@ -47,6 +47,11 @@ struct Identifiability {
   std::vector<std::string> warnings;  // plain words, one per weak direction
 };
 
+// The parameters of direction v (over `params`, unit columns): those with |v_a| >=
+// kDirectionComponent, largest |v_a| first.
+std::vector<std::pair<int, double>> DirectionComponents(const Eigen::VectorXd& v,
+                                                        const std::vector<int>& params);
+
 // The parameter of a direction to fix (the header's rule) from its components (parameter,
 // component), largest |component| first; -1 if none.
 int RecommendFix(const std::vector<std::pair<int, double>>& components);
