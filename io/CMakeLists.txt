@@ -1,7 +1,7 @@
 add_library(lpcal_io atomic_file.cc scans_io.cc config_io.cc result_io.cc ply_writer.cc
                      benchmark_io.cc sha256.cc monte_carlo_io.cc png_encode.cc
                      report_html.cc pose_convention.cc json_file.cc json_reader.cc
-                     robot_frames.cc import_profiles.cc plan_io.cc)
+                     robot_frames.cc import_profiles.cc plan_io.cc verify_io.cc html_util.cc verify_html.cc)
 add_library(lpcal::io ALIAS lpcal_io)
 set_target_properties(lpcal_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(lpcal_io PUBLIC lpcal_solver nlohmann_json::nlohmann_json PNG::PNG
@@ -11,5 +11,5 @@ target_compile_definitions(lpcal_io PRIVATE LPCAL_VERSION="${PROJECT_VERSION}"
 install(TARGETS lpcal_io EXPORT lpcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES import_profiles.h atomic_file.h benchmark_io.h pose_convention.h robot_frames.h json_reader.h json_file.h monte_carlo_io.h png_encode.h report_html.h config_io.h input_error.h ply_writer.h result_io.h scans_io.h
-              sha256.h plan_io.h
+              sha256.h plan_io.h verify_io.h html_util.h verify_html.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpcal/io)

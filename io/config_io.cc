@@ -338,7 +338,7 @@ CalibrationValues ReadCalibrationValues(const std::string& path) {
   return out;
 }
 
-ParameterCovariance ReadCalibrationCovariance(const std::string& path) {
+ParameterCovariance ReadCalibrationCovariance(const std::string& path, bool with_plate) {
   const ojson j = ReadJsonFile(path);
   const Reader r(path);
   ParameterCovariance out;
@@ -359,7 +359,7 @@ ParameterCovariance ReadCalibrationCovariance(const std::string& path) {
     if (!index) r.Fail(place, "\"" + name + "\" is not a parameter");
     const int i = *index;
     all.push_back(i);
-    if (i < kPlateOffset) keep.push_back(static_cast<int>(a));
+    if (i < kPlateOffset || with_plate) keep.push_back(static_cast<int>(a));
   }
   out.matrix.resize(keep.size(), keep.size());
   for (size_t a = 0; a < keep.size(); ++a) {

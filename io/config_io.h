@@ -36,9 +36,10 @@ struct CalibrationValues {
 CalibrationValues ReadCalibrationValues(const std::string& path);
 
 // The covariance of a calibration result (its "uncertainty" section: the matrix that `std`
-// is the root of), restricted to the intrinsics and the hand-eye pose; empty when the file
-// holds none (a configuration, an older result). Throws InputError on a malformed one.
-ParameterCovariance ReadCalibrationCovariance(const std::string& path);
+// is the root of), restricted to the intrinsics and the hand-eye pose (`with_plate`: the
+// plate's pose too); empty when the file holds none (a configuration, an older result).
+// Throws InputError on a malformed one.
+ParameterCovariance ReadCalibrationCovariance(const std::string& path, bool with_plate = false);
 
 // The full configuration, defaults included.
 nlohmann::ordered_json ConfigToJson(const CalibrationOptions& options);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/html_util.h"
 #include "io/ply_writer.h"
 #include "io/png_encode.h"
 
@@ -16,35 +17,8 @@ namespace lpcal {
 
 namespace {
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string Num(double v, const char* format = "%.6g") {
-  if (!std::isfinite(v)) return "&ndash;";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
+std::string Escape(const std::string& s) { return HtmlEscape(s); }
+std::string Num(double v, const char* format = "%.6g") { return HtmlNumber(v, format); }
 
 // Diverging blue - white - red for t in [-1, 1].
 std::array<uint8_t, 3> Diverging(double t) {
@@ -644,6 +618,33 @@ void IdentifiabilitySection(std::ostringstream& h, const ResultRecord& r) {
   h << "</section>\n";
 }
 
+// The plan's predicted std against the std this calibration reports (lpcal report --plan).
+void PlanSection(std::ostringstream& h, const ResultRecord& r, const PlanRecord& plan,
+                 const std::string& plan_path) {
+  h << "<section id=\"plan\"><h2>Plan against result</h2><p>Predicted before scanning by "
+       "<code>lpcal plan</code> ("
+    << Escape(plan_path) << ": detection noise " << Num(plan.sigma_v_px, "%.3g") << " px, robot "
+    << Num(plan.u_robot_mm, "%.3g") << " mm, " << Num(plan.u_robot_deg, "%.3g")
+    << "&deg; per scan) against the std this calibration "
+       "reports. A ratio far from 1 says the cell, the noise or the robot differs from what "
+       "the plan assumed (docs/plan-and-verify.md).</p>";
+  h << "<table><tr><th>parameter</th><th>unit</th><th>predicted</th><th>achieved</th>"
+       "<th>achieved / predicted</th></tr>";
+  for (int i = 0; i < kNumParams; ++i) {
+    const double predicted = plan.predicted_std[i], achieved = r.std[i];
+    if (std::isnan(predicted) && std::isnan(achieved)) continue;
+    const double ratio = achieved / predicted;
+    const bool far = std::isfinite(ratio) && (ratio > 1.5 || ratio < 1.0 / 1.5);
+    h << "<tr><td>" << ParamName(i) << "</td><td>" << ParamTable()[i].unit << "</td><td>"
+      << Num(predicted, "%.3g") << "</td><td>" << Num(achieved, "%.3g") << "</td><td"
+      << (far ? " class=\"bad\"" : "") << ">" << Num(ratio, "%.3g") << "</td></tr>";
+  }
+  h << "</table><p>DEV: expected " << Num(plan.expected_dev_mm, "%.4f")
+    << " mm (at the true "
+       "parameters), achieved "
+    << Num(r.dev_mm, "%.4f") << " mm.</p></section>\n";
+}
+
 }  // namespace
 
 double ColourScaleMm(const ReportData& data) { return std::max(1e-3, 3.0 * data.stats.std); }
@@ -653,14 +654,8 @@ std::string ReportHtml(const ReportInputs& in) {
   const ReportData& d = *in.data;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>lpcal "
-       "calibration report</title><style>"
-       "body{font-family:sans-serif;margin:2em;max-width:1100px;color:#222}"
-       "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px "
-       "8px;text-align:right}th{background:#f0f0f0}td:first-child{text-align:left}"
-       "tr.fixed{color:#888}.ok{color:#1a7f37;font-weight:bold}.bad{color:#b42318;"
-       "font-weight:bold}.swatch{display:inline-block;width:12px;height:12px;margin:0 4px 0 "
-       "10px;vertical-align:middle}section{margin-bottom:2em}ul.warnings li{color:#b42318}"
-       "</style></head><body>\n<h1>lpcal calibration report</h1><p>Result "
+       "calibration report</title>"
+    << HtmlStyle() << "</head><body>\n<h1>lpcal calibration report</h1><p>Result "
     << Escape(in.result_path) << ", scans " << Escape(in.scans_path);
   if (!r.lpcal_version.empty()) {
     h << "; lpcal " << Escape(r.lpcal_version) << " (" << Escape(r.git_revision) << ")";
@@ -678,6 +673,7 @@ std::string ReportHtml(const ReportInputs& in) {
   Correlation(h, r);
   Gum(h, r);
   IdentifiabilitySection(h, r);
+  if (in.plan) PlanSection(h, r, *in.plan, in.plan_path);
   h << "</body></html>\n";
   return h.str();
 }

@@ -16,12 +16,14 @@
 //   correlation      the correlation matrix as a heat map (Figure 12)
 //   gum              the GUM budget (Table 4) and the sensitivity coefficients (Table A2)
 //   identifiability  weak directions, correlated pairs, what to fix
+//   plan             (with a plan) its predicted std against the achieved, and the DEV
 // And the cloud as a PLY coloured by deviation (same colour scale as the map).
 #ifndef LPCAL_IO_REPORT_HTML_H_
 #define LPCAL_IO_REPORT_HTML_H_
 
 #include <string>
 
+#include "io/plan_io.h"
 #include "io/result_io.h"
 #include "model/parameters.h"
 #include "solver/report_data.h"
@@ -32,7 +34,8 @@ struct ReportInputs {
   const ResultRecord* result = nullptr;
   const ReportData* data = nullptr;
   const ParamVector* truth = nullptr;  // optional
-  std::string result_path, scans_path;
+  const PlanRecord* plan = nullptr;    // optional: lpcal plan's prediction (io/plan_io.h)
+  std::string result_path, scans_path, plan_path;
 };
 
 // The deviation that maps to the ends of the colour scale: 3 x the std of the accepted

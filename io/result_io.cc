@@ -468,6 +468,9 @@ void ReadUncertainty(const RecordReader& r, const ojson& u, ResultRecord::Uncert
   out->u_robot_mm = r.NumberAt(u, "u_robot_mm", place);
   out->u_robot_deg = r.NumberAt(u, "u_robot_deg", place);
   out->u_jitter_mm = r.NumberAt(u, "u_jitter_mm", place);
+  if (const ojson* d = r.Find(u, "detection_std_px")) {
+    out->detection_std_px = r.NumberOrNull(*d, place + ".detection_std_px");
+  }
   const ojson* names = r.Find(u, "parameters");
   if (!names) r.Fail(place + ".parameters", "missing");
   r.ExpectArray(*names, place + ".parameters");

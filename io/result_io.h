@@ -5,6 +5,7 @@
 #ifndef LPCAL_IO_RESULT_IO_H_
 #define LPCAL_IO_RESULT_IO_H_
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -84,6 +85,7 @@ struct ResultRecord {
     bool computed = false;
     CovarianceType std_is = CovarianceType::kRobot;
     double u_robot_mm = 0.0, u_robot_deg = 0.0, u_jitter_mm = 0.0;
+    double detection_std_px = std::nan("");      // the result's sigma_v (absent: NaN)
     std::vector<int> params;                     // the free parameters, in the matrices' order
     ParamVector std_robot{}, std_independent{};  // NaN where none
     Eigen::MatrixXd correlation;

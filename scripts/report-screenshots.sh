@@ -2,6 +2,7 @@
 # The screenshots of docs/report.md: the report of a calibration rendered by headless Chromium,
 # one picture of its structure and per-scan views and one of its 3D view (each a copy of the
 # report with the other sections hidden).
+# With VERIFY=FILE (an lpcal verify decision) also the verify page (docs/verify-page.png).
 # Usage: scripts/report-screenshots.sh RESULT SCANS [OUT_DIR]   (default OUT_DIR: docs/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,3 +31,8 @@ only "$W/cloud.html" cloud-3d
 shot "$W/structure.html" 1000 1760 "$OUT/report-structure.png"
 shot "$W/cloud.html" 980 760 "$OUT/report-3d.png"
 ls -l "$OUT/report-structure.png" "$OUT/report-3d.png"
+if [ -n "${VERIFY:-}" ]; then
+  "$LPCAL" report --verify "$VERIFY" --out "$W/verify.html" >/dev/null
+  shot "$W/verify.html" 1000 1500 "$OUT/verify-page.png"
+  ls -l "$OUT/verify-page.png"
+fi

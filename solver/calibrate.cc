@@ -140,6 +140,25 @@ bool JudgeDev(const DevSummary& dev, const CalibrationOptions& options,
   return dev_ok && share_ok;
 }
 
+}  // namespace
+
+PointLoss FinalStageLoss(const CalibrationOptions& options, const CalibrationResult& result) {
+  // LM's Huber (or plain squares) at the scale its final stage used (the cap acts on a
+  // per-point scale only, solver/point_loss.h), else the gate of the reported DEV (Powell's
+  // merit, LM's final_stage_gated).
+  if (options.method == SolverMethod::kLm && !options.lm.final_stage_gated &&
+      !result.stages.empty()) {
+    const StageRecord& last = result.stages.back();
+    return last.loss == LossType::kHuber
+               ? PointLoss::Huber(last.loss_scale_mm, last.loss_detection_px, last.loss_floor_mm,
+                                  last.loss_detection_px > 0.0 ? options.gate.max_dz_mm : 0.0)
+               : PointLoss::Squared();
+  }
+  return PointLoss::Gated(result.gate_mm);
+}
+
+namespace {
+
 // The uncertainty at the solution, on the final stage's surface and gate (Powell's too: the
 // smallest blend is the exact plate to within a few micrometres of height) and its residual
 // form (Powell's merit is the height deviation).
@@ -149,18 +168,7 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
                                 ? ResidualForm::kHeight
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
-  // The final stage's loss: LM's Huber (or plain squares) at the scale its final stage used
-  // (the cap acts on a per-point scale only, solver/point_loss.h), else the gate of the
-  // reported DEV (Powell's merit, LM's final_stage_gated).
-  PointLoss loss = PointLoss::Gated(result->gate_mm);
-  if (options.method == SolverMethod::kLm && !options.lm.final_stage_gated &&
-      !result->stages.empty()) {
-    const StageRecord& last = result->stages.back();
-    loss = last.loss == LossType::kHuber
-               ? PointLoss::Huber(last.loss_scale_mm, last.loss_detection_px, last.loss_floor_mm,
-                                  last.loss_detection_px > 0.0 ? options.gate.max_dz_mm : 0.0)
-               : PointLoss::Squared();
-  }
+  const PointLoss loss = FinalStageLoss(options, *result);
   const InformationSums sums =
       AccumulateInformation(obs, result->values, options.plate, surface, loss, form,
                             options.uncertainty, options.lm.threads);

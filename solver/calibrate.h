@@ -19,6 +19,7 @@
 #include "model/scan_set.h"
 #include "solver/calibration_options.h"
 #include "solver/calibration_result.h"
+#include "solver/point_loss.h"
 
 namespace lpcal {
 
@@ -29,6 +30,11 @@ namespace lpcal {
 CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& options,
                             const IterationCallbackFn& on_iteration = {},
                             const std::atomic<bool>* cancel = nullptr);
+
+// The loss of a finished fit's final stage, the one its covariance is taken with: LM's Huber
+// (or plain squares) at the scale its last stage recorded, else the gate of its DEV (Powell,
+// solver.final_stage_gated).
+PointLoss FinalStageLoss(const CalibrationOptions& options, const CalibrationResult& result);
 
 }  // namespace lpcal
 

@@ -72,6 +72,11 @@ struct ScanSums {
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(P, P);    // R^T R = H (QR of the scan's J)
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, 6);    // J^T J_eta over the scan
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6, 6);    // J_eta^T J_eta over the scan
+  Eigen::MatrixXd Es = Eigen::MatrixXd::Zero(6, 6);   // sum s_i^2 eta eta^T
+  double s4 = 0.0;                                    // sum s_i^4
+  double sum_r = 0.0;                                 // sum r_i
+  Eigen::VectorXd Jr = Eigen::VectorXd::Zero(P);      // J^T r
+  double jitter4 = 0.0;                               // sum_profiles |G_j^T G_j|_F^2
   Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(P, P);  // sum_profiles (J^T G_j)(J^T G_j)^T
   Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(P, P);   // sum s_i^2 a a^T
   double s2 = 0.0;                                    // sum s_i^2
@@ -118,6 +123,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     }
     const Rigid3<double> base_from_sensor = Compose(po.base_from_flange, flange_from_sensor);
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(P, 3);  // J^T G_j
+    Eigen::Matrix3d GtG = Eigen::Matrix3d::Zero();    // G_j^T G_j
     accepted.resize(n, P);
     int rows = 0;
     for (int i = 0; i < n; ++i) {
@@ -154,15 +160,21 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
         const double s2 = scales[i] * scales[i];
         out->Hs.noalias() += s2 * a * a.transpose();
         out->s2 += s2;
+        out->s4 += s2 * s2;
+        out->Es.noalias() += s2 * eta * eta.transpose();
       }
       out->C.noalias() += a * eta.transpose();
       out->E.noalias() += eta * eta.transpose();
       D.noalias() += a * g.transpose();
+      GtG.noalias() += g * g.transpose();
       out->g2 += g.squaredNorm();
       out->sum_sq += r[i] * r[i];
+      out->sum_r += r[i];
+      out->Jr.noalias() += r[i] * a;
       ++out->points;
     }
     out->Jit.noalias() += D * D.transpose();
+    out->jitter4 += GtG.squaredNorm();
     AppendRows(accepted.topRows(rows), &out->R);
   }
 }
@@ -198,6 +210,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.Hs = Eigen::MatrixXd::Zero(P, P);
   sums.R = Eigen::MatrixXd::Zero(P, P);
   sums.O = Eigen::MatrixXd::Zero(P, P);
+  sums.Jr = Eigen::VectorXd::Zero(P);
   if (tolerances[0] || tolerances[1]) sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
   for (const ScanSums& s : per_scan) {  // in scan order: the same sums on any thread count
     sums.H += s.H;
@@ -211,6 +224,22 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
     sums.O += s.O;
     if (sums.Hg.size() > 0) sums.Hg += s.Hg;
     sums.pulled += s.pulled;
+    sums.Jr += s.Jr;
+    ScanInformation scan;
+    scan.points = s.points;
+    scan.sum_sq = s.sum_sq;
+    scan.sum_r = s.sum_r;
+    scan.sum_s2 = s.s2;
+    scan.sum_s4 = s.s4;
+    scan.g2 = s.g2;
+    scan.jitter4 = s.jitter4;
+    scan.H = s.H;
+    scan.Hs = s.Hs;
+    scan.Jit = s.Jit;
+    scan.C = s.C;
+    scan.E = s.E;
+    scan.Es = s.Es;
+    sums.scans.push_back(std::move(scan));
   }
   sums.noise = MeasureDetectionNoise(obs, values, plate, threads);
   return sums;

@@ -103,6 +103,24 @@ PlateGeometry PlateWithTolerance(const PlateGeometry& plate, int g, double delta
 // the residuals' rounding (~1e-13 mm, so ~1e-7 relative in the derivative).
 constexpr double kPlateStepMm = 1e-3;
 
+// One scan's share of the sums, over its accepted points (what lpcal verify's residual test
+// needs, solver/verify.h): eta the scan's rigid robot error (the header), s_i the scales.
+struct ScanInformation {
+  size_t points = 0;
+  double sum_sq = 0.0;   // sum r_i^2 (mm^2)
+  double sum_r = 0.0;    // sum r_i (mm)
+  double sum_s2 = 0.0;   // sum s_i^2
+  double sum_s4 = 0.0;   // sum s_i^4
+  double g2 = 0.0;       // sum |g_i|^2 (the jitter's trace over the scan)
+  double jitter4 = 0.0;  // sum over its profiles of |G_j^T G_j|_F^2 (the jitter's variance)
+  Eigen::MatrixXd H;     // J^T J over the scan (kNumParams^2)
+  Eigen::MatrixXd Hs;    // sum s_i^2 J_i^T J_i (kNumParams^2)
+  Eigen::MatrixXd Jit;   // sum over its profiles (J^T G_j)(J^T G_j)^T (kNumParams^2)
+  Eigen::MatrixXd C;     // J^T J_eta (kNumParams x 6)
+  Eigen::MatrixXd E;     // J_eta^T J_eta (6 x 6)
+  Eigen::MatrixXd Es;    // sum s_i^2 eta_i eta_i^T (6 x 6)
+};
+
 // The accumulated second moments, over all kNumParams columns (parameter units).
 struct InformationSums {
   Eigen::MatrixXd H;  // J^T J                    (kNumParams^2)
@@ -114,6 +132,7 @@ struct InformationSums {
   double sum_s2 = 0;       // sum s_i^2 (mm^2/px^2; 0: homoscedastic, N)
   double trace_robot = 0;  // tr(U J_eta^T J_eta)
   double sum_sq = 0;       // sum r_i^2 (mm^2)
+  Eigen::VectorXd Jr;      // J^T r (kNumParams; the gradient of sum_sq / 2)
   size_t points = 0;       // N
   Eigen::MatrixXd O;       // c^2 sum over the points Huber pulls J^T J (kNumParams^2; empty: none)
   size_t pulled = 0;       // their number
@@ -121,6 +140,8 @@ struct InformationSums {
   // columns of the tolerances not stated zero; empty: none stated.
   Eigen::MatrixXd Hg;
   DetectionNoise noise;  // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
+  std::vector<ScanInformation>
+      scans;  // per scan of the observations, in order (sums by hand: none)
 };
 
 struct CovarianceEstimate {

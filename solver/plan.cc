@@ -7,6 +7,18 @@
 
 namespace lpcal {
 
+SimulationOptions NominalCellSimulation(const CalibrationOptions& options, int width, int height) {
+  SimulationOptions so;
+  so.truth = options.values;
+  so.plate = options.plate;
+  so.width = width;
+  so.height = height;
+  so.sigma_v_px = 0.0;
+  so.robot_translation_mm = so.robot_rotation_deg = so.robot_jitter_mm = 0.0;
+  so.threads = options.lm.threads;
+  return so;
+}
+
 std::string PlanRefusal(const ScanSet& scans, const CalibrationOptions& options) {
   if (scans.SensorXz()) {
     return "the scans are sensor_xz pairs: a plan is predicted for image_v scans (a camera's "
@@ -35,14 +47,7 @@ PlanPrediction PredictPlan(const ScanSet& scans, const CalibrationOptions& reque
     return out;
   }
   // 1. The nominal cell ray-traced at the scans' poses, noise-free.
-  SimulationOptions so;
-  so.truth = options.values;
-  so.plate = options.plate;
-  so.width = scans.width;
-  so.height = scans.height;
-  so.sigma_v_px = 0.0;
-  so.robot_translation_mm = so.robot_rotation_deg = so.robot_jitter_mm = 0.0;
-  so.threads = options.lm.threads;
+  SimulationOptions so = NominalCellSimulation(options, scans.width, scans.height);
   for (const Scan& scan : scans.scans) {
     so.poses.push_back(scan.base_from_flange);
     so.scan_ids.push_back(scan.id);

@@ -41,6 +41,11 @@ struct PlanPrediction {
   std::vector<std::string> warnings;
 };
 
+// The simulation of the configuration's nominal cell (its values as the truth, its plate),
+// noise-free and without robot error, for images of width x height: what a plan is
+// ray-traced with (here and solver/plan_proposal.h).
+SimulationOptions NominalCellSimulation(const CalibrationOptions& options, int width, int height);
+
 // Empty if a plan can be predicted for these scans and options, else why not (the
 // configuration's "auto" starts, sensor_xz scans, invalid options).
 std::string PlanRefusal(const ScanSet& scans, const CalibrationOptions& options);

@@ -31,6 +31,11 @@ constexpr Named<MonteCarloMode> kMonteCarloModes[] = {{MonteCarloMode::kNoise, "
                                                       {MonteCarloMode::kStated, "stated"}};
 constexpr Named<StartSource> kStartSources[] = {{StartSource::kGiven, "given"},
                                                 {StartSource::kAuto, "auto"}};
+constexpr Named<LikelyCause> kLikelyCauses[] = {{LikelyCause::kNone, "none"},
+                                                {LikelyCause::kHandEye, "hand_eye"},
+                                                {LikelyCause::kIntrinsics, "intrinsics"},
+                                                {LikelyCause::kPlate, "plate"},
+                                                {LikelyCause::kUnknown, "unknown"}};
 
 template <typename E, size_t N>
 const char* NameOf(const Named<E> (&table)[N], E value) {
@@ -75,6 +80,7 @@ LPCAL_ENUM_STRINGS(LinearSolver, kLinearSolvers)
 LPCAL_ENUM_STRINGS(CovarianceType, kCovarianceTypes)
 LPCAL_ENUM_STRINGS(MonteCarloMode, kMonteCarloModes)
 LPCAL_ENUM_STRINGS(StartSource, kStartSources)
+LPCAL_ENUM_STRINGS(LikelyCause, kLikelyCauses)
 
 #undef LPCAL_ENUM_STRINGS
 

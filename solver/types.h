@@ -32,6 +32,8 @@ enum class MonteCarloMode { kNoise, kStarts, kHandEye, kStated };
 // Where a pose's starting values come from: the configuration's numbers, or the data
 // ("value": "auto", solver/auto_start.h). The names are those of the result's record.
 enum class StartSource { kGiven, kAuto };
+// lpcal verify's answer to what moved when a calibration no longer holds (solver/verify.h).
+enum class LikelyCause { kNone, kHandEye, kIntrinsics, kPlate, kUnknown };
 
 const char* ToString(SolverMethod value);
 const char* ToString(LossType value);
@@ -40,6 +42,7 @@ const char* ToString(LinearSolver value);
 const char* ToString(CovarianceType value);
 const char* ToString(MonteCarloMode value);
 const char* ToString(StartSource value);
+const char* ToString(LikelyCause value);
 
 // false (and *value unchanged) when `name` is none of the choices.
 bool FromString(const std::string& name, SolverMethod* value);
@@ -49,6 +52,7 @@ bool FromString(const std::string& name, LinearSolver* value);
 bool FromString(const std::string& name, CovarianceType* value);
 bool FromString(const std::string& name, MonteCarloMode* value);
 bool FromString(const std::string& name, StartSource* value);
+bool FromString(const std::string& name, LikelyCause* value);
 
 // The names of every choice of the enum of `any`, quoted: "\"a\", \"b\" or \"c\"".
 std::string Choices(SolverMethod any);
@@ -58,6 +62,7 @@ std::string Choices(LinearSolver any);
 std::string Choices(CovarianceType any);
 std::string Choices(MonteCarloMode any);
 std::string Choices(StartSource any);
+std::string Choices(LikelyCause any);
 
 }  // namespace lpcal
 

@@ -29,6 +29,8 @@ lpcal_test(gauge_test lpcal_solver)
 lpcal_test(report_data_test lpcal_solver)
 lpcal_test(arm_test lpcal_model)
 lpcal_test(plan_test lpcal_solver)
+lpcal_test(verify_test lpcal_solver)
+lpcal_test(plan_proposal_test lpcal_solver)
 
 # find_package(lpcal) from an installed tree. A sanitized lpcal needs the sanitizer runtime in
 # the consumer's link too.

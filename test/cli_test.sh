@@ -62,6 +62,21 @@ expect_exit 0 "plan" "$LPCAL" plan --scans "$WORK/scans.json" --config "$WORK/co
   --out "$WORK/plan.json"
 grep -q '"format": "lpcal-plan/1"' "$WORK/plan.json" || fail "plan: not lpcal-plan/1"
 grep -Eq '^f +mm +[0-9.e-]+' "$WORK/out" || fail "plan did not print f's std"
+# plan --propose: N scans within the limits, written as a plan; simulate --plan makes exactly
+# those scans (their count, ids and profiles).
+expect_exit 0 "plan propose" "$LPCAL" plan --config "$WORK/config.json" --propose 4 --profiles 5 \
+  --tilt-max 10 --out "$WORK/proposed.json"
+grep -q "the criterion: geometric mean" "$WORK/out" || fail "plan --propose printed no criterion"
+expect_exit 0 "simulate plan" "$LPCAL" simulate --preset detection-only --plan "$WORK/proposed.json" \
+  --out-dir "$WORK/proposed"
+[ "$(grep -c '"id": ' "$WORK/proposed/scans.json")" = 4 ] || fail "simulate --plan: not 4 scans"
+grep -q "simulating the 4 scans of" "$WORK/err" || fail "simulate --plan did not say so"
+expect_exit 2 "simulate plan profiles" "$LPCAL" simulate --plan "$WORK/proposed.json" --profiles 5 \
+  --out-dir "$WORK/proposed2"
+expect_msg "do not apply with --plan" "simulate plan profiles"
+expect_exit 2 "plan propose with scans" "$LPCAL" plan --config "$WORK/config.json" --propose 4 \
+  --scans "$WORK/scans.json" --out "$WORK/proposed3.json"
+expect_msg "takes no --scans" "plan propose with scans"
 expect_exit 2 "plan auto" "$LPCAL" plan --scans "$WORK/scans.json" --config "$WORK/auto.json" \
   --out "$WORK/plan-auto.json"
 expect_msg 'a plan needs their nominal values' "plan auto"
@@ -231,6 +246,32 @@ expect_exit 0 "locate" "$LPCAL" locate --scans "$WORK/scans.json" --calibration 
 grep -q '"locate": {' "$WORK/located.json" || fail "locate wrote no locate section"
 awk '$1 ~ /_BR$/ { d = $4 - $3; if (d < 0) d = -d; n++; if (!(d < 0.1 * $5)) bad++ }
      END { exit !(n == 6 && bad == 0) }' "$WORK/out" || { cat "$WORK/out"; fail "locate moved the plate"; }
+# verify: fresh scans of the same cell hold (exit 0); the hand-eye moved 1 mm does not
+# (exit 1, the hand-eye named); a configuration as the calibration is bad input (exit 2).
+expect_exit 0 "simulate again" "$LPCAL" simulate --preset detection-only --profiles 20 --seed 2 \
+  --out-dir "$WORK/v2"
+expect_exit 0 "verify" "$LPCAL" verify --scans "$WORK/v2/scans.json" --calibration "$WORK/result.json" \
+  --out "$WORK/verify.json" --plate-unmoved --report "$WORK/verify.html"
+grep -q "^HOLDS" "$WORK/out" || fail "verify did not print its decision"
+grep -q '"format": "lpcal-verify/1"' "$WORK/verify.json" || fail "verify: not lpcal-verify/1"
+for id in decision tests scans parameters plate; do
+  grep -q "<section id=\"$id\">" "$WORK/verify.html" || fail "verify page: section $id missing"
+done
+expect_exit 0 "report verify" "$LPCAL" report --verify "$WORK/verify.json" --out "$WORK/verify2.html"
+cmp -s "$WORK/verify.html" "$WORK/verify2.html" || fail "report --verify: not the verify page"
+grep -q '"holds": true' "$WORK/verify.json" || fail "verify: the same cell did not hold"
+he=$(grep -A1 '"X_SZ": {' "$WORK/v2/truth.json" | grep -o '"value": [-0-9.e]*' | cut -c10-)
+rest=$(for k in Y_SZ Z_SZ RX_SZ RY_SZ RZ_SZ; do
+  grep -A1 "\"$k\": {" "$WORK/v2/truth.json" | grep -o '"value": [-0-9.e]*' | cut -c10-; done | paste -sd,)
+expect_exit 0 "simulate moved" "$LPCAL" simulate --preset detection-only --profiles 20 --seed 3 \
+  --hand-eye "$(awk -v x="$he" 'BEGIN { print x + 1 }'),$rest" --out-dir "$WORK/v3"
+expect_exit 1 "verify moved" "$LPCAL" verify --scans "$WORK/v3/scans.json" \
+  --calibration "$WORK/result.json" --out "$WORK/verify3.json"
+grep -q '"likely_cause": "hand_eye"' "$WORK/verify3.json" || fail "verify: the hand-eye not named"
+grep -q "most likely the hand-eye moved" "$WORK/out" || fail "verify did not say what moved"
+expect_exit 2 "verify a configuration" "$LPCAL" verify --scans "$WORK/v2/scans.json" \
+  --calibration "$WORK/config.json" --out "$WORK/verify4.json"
+[ ! -e "$WORK/verify4.json" ] || fail "refused verify wrote a file"
 expect_exit 2 "locate without calibration" "$LPCAL" locate --scans "$WORK/scans.json" --out "$WORK/l2.json"
 expect_msg "--calibration is required" "locate without calibration"
 

@@ -15,6 +15,8 @@
 #include "io/result_io.h"
 #include "io/scans_io.h"
 #include "io/sha256.h"
+#include "io/verify_html.h"
+#include "io/verify_io.h"
 #include "model/simulator.h"
 
 namespace lpcal {
@@ -520,6 +522,73 @@ TEST(PlanIoTest, WritesAndReadsBack) {
     FAIL() << "no error for a five-number pose";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("scans[1].poses[0]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VerifyIoTest, WritesAndReadsBack) {
+  VerifyRecord v;
+  v.holds = false;
+  v.cause = LikelyCause::kHandEye;
+  v.false_alarm = 0.01;
+  v.calibration_path = "result.json";
+  v.calibration_sha256 = "abc";
+  v.dev_mm = 0.041;
+  v.calibration_dev_mm = std::nan("");  // none in the calibration's file
+  v.alpha_consistency = 0.005;
+  v.points = 1234;
+  v.statistic_mm2 = 2010.5;
+  v.expected_mm2 = 490.25;
+  v.threshold_mm2 = 552.0;
+  v.p_value = 0.0;
+  v.consistent = false;
+  v.scans = {{"d075_level", 100, 21.0, 14.0, 16.0, 0.12, true}};
+  v.parameters = {{kF, kHandEyeOffset}, 2, 40.0, 10.6, 2e-9, false};
+  v.hand_eye = {{kHandEyeOffset}, 1, 39.0, 7.9, 4e-10, false};
+  v.parameter_shift.fill(std::nan(""));
+  v.parameter_shift_std = v.parameter_shift;
+  v.parameter_shift[kHandEyeOffset] = 0.997;
+  v.parameter_shift_std[kHandEyeOffset] = 0.0023;
+  v.plate_shift = {0.98, 0, 0, 0, 0, 0.01};
+  v.reasons = {"most likely the hand-eye moved"};
+  const std::string path = testing::TempDir() + "/verify_test.json";
+  WriteVerifyFile(v, path);
+  const VerifyRecord back = ReadVerifyFile(path);
+  EXPECT_FALSE(back.holds);
+  EXPECT_EQ(back.cause, LikelyCause::kHandEye);
+  EXPECT_EQ(back.points, 1234u);
+  EXPECT_EQ(back.statistic_mm2, 2010.5);
+  EXPECT_TRUE(std::isnan(back.calibration_dev_mm));
+  ASSERT_EQ(back.scans.size(), 1u);
+  EXPECT_TRUE(back.scans[0].disagrees);
+  EXPECT_EQ(back.parameters.dof, 2);
+  EXPECT_EQ(back.parameters.params, v.parameters.params);
+  EXPECT_FALSE(back.hand_eye.passed);
+  EXPECT_EQ(back.parameter_shift[kHandEyeOffset], 0.997);
+  EXPECT_TRUE(std::isnan(back.parameter_shift[kF]));  // not written: not tested
+  EXPECT_EQ(back.plate_shift[0], 0.98);
+  EXPECT_EQ(back.reasons, v.reasons);
+  // The page holds its sections and the reasons.
+  const std::string html = VerifyHtml(back);
+  for (const char* id : {"decision", "tests", "scans", "parameters", "plate"}) {
+    EXPECT_NE(html.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
+  }
+  EXPECT_NE(html.find("most likely the hand-eye moved"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  // A malformed file: the place named.
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bad_path = testing::TempDir() + "/verify_bad.json";
+  {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+    j["consistency"]["scans"][0]["disagrees"] = "yes";
+    std::ofstream(bad_path) << j.dump();
+  }
+  try {
+    ReadVerifyFile(bad_path);
+    FAIL() << "no error for a string as a bool";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("consistency.scans[0].disagrees"), std::string::npos)
+        << e.what();
   }
 }
 

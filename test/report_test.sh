@@ -37,6 +37,13 @@ if grep -q '<script[^>]*src' "$W/report.html"; then fail "loads a script"; fi
 for id in summary parameters gum identifiability; do
   grep -q "<section id=\"$id\">" "$W/again.html" || fail "lpcal report: section $id missing"
 done
+# With the plan the scans followed: the plan section.
+"$LPCAL" plan --scans "$W/sim/scans.json" --config "$W/sim/config.json" --out "$W/plan.json" \
+  >/dev/null 2>&1 || fail "plan"
+"$LPCAL" report --result "$W/result.json" --scans "$W/sim/scans.json" --plan "$W/plan.json" \
+  --out "$W/planned.html" >/dev/null || fail "report --plan"
+grep -q '<section id="plan">' "$W/planned.html" || fail "lpcal report --plan: no plan section"
+grep -q '<section id="plan">' "$W/again.html" && fail "a plan section without a plan"
 # A scans file as the result: a clear error, exit 2, nothing written.
 set +e
 "$LPCAL" report --result "$W/sim/scans.json" --scans "$W/sim/scans.json" --out "$W/bad.html" \

@@ -1,14 +1,76 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "io/config_io.h"
 #include "io/input_error.h"
+#include "io/json_file.h"
 #include "io/plan_io.h"
+#include "io/pose_convention.h"
 #include "solver/plan.h"
+#include "solver/plan_proposal.h"
 #include "tools/args.h"
 #include "tools/commands.h"
 
 namespace lpcal {
+
+namespace {
+
+int ProposeAPlan(const Args& args, const std::string& out_path) {
+  if (args.Has("scans")) throw UsageError("--propose takes no --scans (it proposes the poses)");
+  const std::string config_path = args.Required("config");
+  RefuseOverwrite(out_path, config_path);
+  CalibrationOptions options = ParseConfig(ReadJsonFile(config_path), config_path, true);
+  if (args.Has("threads")) options.lm.threads = args.GetInt("threads");
+  ProposalOptions po;
+  po.scans = args.GetInt("propose");
+  po.profiles = args.GetInt("profiles");
+  const std::vector<double> standoff = ParseNumberList(args.Get("standoff"), "--standoff");
+  if (standoff.size() != 2) throw UsageError("--standoff needs two numbers: MIN,MAX (mm)");
+  po.standoff_min_mm = standoff[0];
+  po.standoff_max_mm = standoff[1];
+  po.tilt_max_deg = args.GetDouble("tilt-max");
+  po.max_ratio = args.GetDouble("max-ratio");
+  po.sigma_v_px = options.uncertainty.u_v_px >= 0.0 ? options.uncertainty.u_v_px : 0.1;
+  if (args.Has("sigma-v")) po.sigma_v_px = args.GetDouble("sigma-v");
+  if (const std::string e = po.Check(); !e.empty()) throw UsageError(e);
+  const PoseConvention convention =
+      ParseChoice("--pose-convention", args.Get("pose-convention"), PoseConvention::kXyzFixedDeg);
+  std::fprintf(stderr, "lpcal plan: proposing %d scans ...\n", po.scans);
+  ProposedPlan p = ProposePlan(options, po);
+  if (!p.computed) {
+    for (const std::string& w : p.warnings) std::fprintf(stderr, "lpcal plan: %s\n", w.c_str());
+    throw InputError(config_path, "", p.warnings.empty() ? "no plan proposed" : p.warnings[0]);
+  }
+  p.scans.scans.pose_convention = ToString(convention);
+  const PlanRecord record = RecordOfPlan(p.scans.scans, p.prediction, options);
+  WritePlanFile(record, out_path);
+  std::printf("%zu candidate scans (stand-off %.1f-%.1f mm, tilts up to %.1f deg), %d sweeps\n",
+              p.candidates, po.standoff_min_mm, po.standoff_max_mm, po.tilt_max_deg, p.sweeps);
+  std::printf("%-20s %10s %8s %8s\n", "scan", "stand-off", "rx", "ry");
+  for (const ScanPlanEntry& e : p.entries) {
+    std::printf("%-20s %10.1f %8.1f %8.1f\n", e.id.c_str(), e.standoff_mm, e.rx_deg, e.ry_deg);
+  }
+  std::printf("\n%-7s %-4s %12s %12s %8s\n", "param", "unit", "std", "paper plan", "ratio");
+  for (int i = 0; i < kNumParams; ++i) {
+    if (!options.optimize[i]) continue;
+    const double a = p.prediction.covariance.Std(i), b = p.paper.covariance.Std(i);
+    const bool judged = std::find(p.criterion.begin(), p.criterion.end(), i) != p.criterion.end();
+    std::printf("%-7s %-4s %12.4g %12.4g %8.3f%s\n", ParamName(i), ParamTable()[i].unit, a, b,
+                a / b, judged ? " *" : "");
+  }
+  std::printf(
+      "\n* the criterion: geometric mean of std / the paper plan's %.3f, largest %.3f (limit "
+      "%.2f)\nexpected DEV %.4f mm\n",
+      p.geometric_mean_ratio, p.max_ratio, po.max_ratio, p.prediction.expected_dev_mm);
+  for (const std::string& w : p.prediction.warnings) std::printf("warning: %s\n", w.c_str());
+  std::printf("wrote %s (lpcal simulate --plan %s simulates it)\n", out_path.c_str(),
+              out_path.c_str());
+  return 0;
+}
+
+}  // namespace
 
 int RunPlan(int argc, char** argv) {
   Args args(
@@ -18,8 +80,21 @@ int RunPlan(int argc, char** argv) {
       "cell (its hand-eye, plate pose and intrinsics) at the poses of --scans (their\n"
       "detections are not used), then the calibration's own covariance with the stated\n"
       "detection noise and robot accuracy (uncertainty.u_robot_mm ...). Writes\n"
-      "lpcal-plan/1 (docs/formats.md).",
+      "lpcal-plan/1 (docs/formats.md). With --propose N (no --scans): proposes N scans\n"
+      "within the stated limits that lower the predicted std of f, L, alpha and the\n"
+      "hand-eye against the paper's plan (solver/plan_proposal.h); lpcal simulate --plan\n"
+      "simulates them.",
       {{"scans", "FILE", "the robot poses: a scans file (lpcal-scans/1)", ""},
+       {"propose", "N", "propose N scans instead (the poses written to --out)", ""},
+       {"profiles", "N", "--propose: profiles a scan (over the paper's 119 mm)", "53"},
+       {"standoff", "MIN,MAX", "--propose: the stand-off range (mm; 100 = mid-range)", "75,125"},
+       {"tilt-max", "DEG", "--propose: the largest tilt about X_R and about Y_R", "20"},
+       {"max-ratio", "R",
+        "--propose: no criterion parameter's std above R x the paper plan's (1.1 leaves room "
+        "for the spread of real calibrations: docs/plan-and-verify.md)",
+        "1.1"},
+       {"pose-convention", "NAME", "--propose: the robot poses' convention in --out",
+        "xyz_fixed_deg"},
        {"config", "FILE", "the nominal cell and the settings (lpcal-config/1 or a result)", ""},
        {"out", "FILE", "the plan (lpcal-plan/1)", ""},
        {"sigma-v", "PX",
@@ -29,6 +104,7 @@ int RunPlan(int argc, char** argv) {
        {"threads", "N", "threads (0: all cores; overrides the configuration)", ""}});
   if (!args.Parse(argc, argv)) return 0;
   const std::string out_path = args.Required("out");
+  if (args.Has("propose")) return ProposeAPlan(args, out_path);
   InputFlags flags;
   flags.require_free = true;
   flags.check_data = false;  // the detections are not used

@@ -2,10 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
 
 #include "io/config_io.h"
+#include "io/plan_io.h"
 #include "io/pose_convention.h"
 #include "io/result_io.h"
 #include "io/scans_io.h"
@@ -48,6 +50,10 @@ int RunSimulate(int argc, char** argv) {
        {"hand-eye", "X,Y,Z,RX,RY,RZ",
         "the sensor's true pose in the flange flange_from_sensor (mm, deg; default: the "
         "paper's; the configuration's start stays Table A1's, as after a remount)",
+        ""},
+       {"plan", "FILE",
+        "simulate exactly the scans of a plan (lpcal-plan/1, lpcal plan): its poses, one per "
+        "profile, in place of the paper's plan (--profiles, --standoff-shift do not apply)",
         ""},
        {"standoff-shift", "MM",
         "added to the paper plan's stand-offs (75, 100, 125 mm) of every scan", "0"},
@@ -94,12 +100,27 @@ int RunSimulate(int argc, char** argv) {
   if (o.profiles_per_scan < 2) throw UsageError("--profiles must be at least 2");
   // Keep the paper's 120 mm scan length at any density.
   o.step_mm = 0.28 * 425.0 / (o.profiles_per_scan - 1);
+  std::optional<PoseConvention> plan_convention;
+  if (args.Has("plan")) {
+    if (args.Has("profiles") || args.Has("standoff-shift")) {
+      throw UsageError(
+          "--profiles and --standoff-shift do not apply with --plan (its poses are "
+          "the scans)");
+    }
+    const PlanRecord plan = ReadPlanFile(args.Get("plan"));
+    o.poses = plan.poses;
+    o.scan_ids = plan.scan_ids;
+    plan_convention = plan.convention;
+  }
   if (args.Has("sigma-v")) o.sigma_v_px = args.GetDouble("sigma-v");
   o.outlier_fraction = args.GetDouble("outliers");
   o.dropout_fraction = args.GetDouble("dropouts");
   o.threads = args.GetInt("threads");
   const PoseConvention convention =
-      ParseChoice("--pose-convention", args.Get("pose-convention"), PoseConvention::kXyzFixedDeg);
+      plan_convention && !args.Has("pose-convention")
+          ? *plan_convention
+          : ParseChoice("--pose-convention", args.Get("pose-convention"),
+                        PoseConvention::kXyzFixedDeg);
   const PointForm points = ParseChoice("--points", args.Get("points"), PointForm::kImageV);
   const std::vector<double> scale_error =
       ParseNumberList(args.Get("factory-scale-error"), "--factory-scale-error");
@@ -121,9 +142,15 @@ int RunSimulate(int argc, char** argv) {
   const std::string truth_path = args.Has("truth") ? args.Get("truth") : dir + "/truth.json";
   const std::string config_path = args.Has("config") ? args.Get("config") : dir + "/config.json";
 
-  std::fprintf(stderr, "simulating %zu scans x %d profiles (preset %s, seed %llu) ...\n",
-               o.plan.size(), o.profiles_per_scan, args.Get("preset").c_str(),
-               static_cast<unsigned long long>(o.seed));
+  if (o.poses.empty()) {
+    std::fprintf(stderr, "simulating %zu scans x %d profiles (preset %s, seed %llu) ...\n",
+                 o.plan.size(), o.profiles_per_scan, args.Get("preset").c_str(),
+                 static_cast<unsigned long long>(o.seed));
+  } else {
+    std::fprintf(stderr, "simulating the %zu scans of %s (preset %s, seed %llu) ...\n",
+                 o.poses.size(), args.Get("plan").c_str(), args.Get("preset").c_str(),
+                 static_cast<unsigned long long>(o.seed));
+  }
   SimulationOutput sim = Simulate(o);
   if (points == PointForm::kSensorXz) {
     sim.scans = SensorFrameScans(sim.scans, o.truth, scale_error[0], scale_error[1]);

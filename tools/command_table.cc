@@ -10,6 +10,7 @@ const std::vector<Command>& CommandTable() {
       {"import", "a scans file from a profilometer's profile export and the robot's poses",
        &RunImport},
       {"plan", "predict each parameter's uncertainty from robot poses, before scanning", &RunPlan},
+      {"verify", "say whether a calibration still holds, from new scans of the plate", &RunVerify},
       {"calibrate", "calibrate intrinsics, hand-eye and plate pose from scans", &RunCalibrate},
       {"locate", "fit a plate's pose with a finished calibration (is the cell calibrated?)",
        &RunLocate},

@@ -40,11 +40,12 @@ int RunReport(int argc, char** argv);
 void WriteCalibrationReport(const ResultRecord& result, const ScanSet& scans,
                             const ParamVector* truth, const std::string& result_path,
                             const std::string& scans_path, const std::string& html_path,
-                            const std::string& ply_path);
+                            const std::string& ply_path, const std::string& plan_path = "");
 int RunInitConfig(int argc, char** argv);
 int RunCompare(int argc, char** argv);
 int RunImport(int argc, char** argv);
 int RunPlan(int argc, char** argv);
+int RunVerify(int argc, char** argv);
 
 // The parameter table: name, unit, initial, final, std (the result's estimate), [truth,
 // final - truth], free or fixed.
