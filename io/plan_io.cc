@@ -1,6 +1,7 @@
 #include "io/plan_io.h"
 
 #include <cmath>
+#include <fstream>
 
 #include "io/json_file.h"
 #include "io/json_reader.h"
@@ -160,6 +161,32 @@ PlanRecord ReadPlanFile(const std::string& path) {
     }
   }
   return p;
+}
+
+bool LooksLikePlanFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const size_t f = head.find("\"format\"");
+  return f != std::string::npos &&
+         head.find(std::string("\"") + kPlanFormat + "\"", f) != std::string::npos;
+}
+
+ScanSet ScansOfPlan(const PlanRecord& plan, int width, int height) {
+  ScanSet s;
+  s.width = width;
+  s.height = height;
+  s.pose_convention = ToString(plan.convention);
+  for (size_t k = 0; k < plan.poses.size(); ++k) {
+    Scan scan;
+    scan.id = plan.scan_ids[k];
+    scan.base_from_flange = plan.poses[k];
+    scan.v.assign(plan.poses[k].size() * static_cast<size_t>(width), std::nan(""));
+    s.scans.push_back(std::move(scan));
+  }
+  return s;
 }
 
 }  // namespace lpcal

@@ -9,6 +9,7 @@
 #include "io/pose_convention.h"
 #include "model/parameters.h"
 #include "model/pose.h"
+#include "model/scan_set.h"
 #include "solver/plan.h"
 
 namespace lpcal {
@@ -36,6 +37,12 @@ PlanRecord RecordOfPlan(const ScanSet& scans, const PlanPrediction& prediction,
 void WritePlanFile(const PlanRecord& plan, const std::string& path);
 // Throws InputError naming the file and the place of a missing or malformed field.
 PlanRecord ReadPlanFile(const std::string& path);
+// Whether the file begins as a plan does ("format": "lpcal-plan/1" within its first 4 KiB,
+// where lpcal writes it): a plan given where scans are read (lpcal plan --scans).
+bool LooksLikePlanFile(const std::string& path);
+// A plan's scans as a scans file without detections (every v NaN), images width x height:
+// the poses a plan is predicted for.
+ScanSet ScansOfPlan(const PlanRecord& plan, int width, int height);
 
 }  // namespace lpcal
 

@@ -71,6 +71,14 @@ expect_exit 0 "simulate plan" "$LPCAL" simulate --preset detection-only --plan "
   --out-dir "$WORK/proposed"
 [ "$(grep -c '"id": ' "$WORK/proposed/scans.json")" = 4 ] || fail "simulate --plan: not 4 scans"
 grep -q "simulating the 4 scans of" "$WORK/err" || fail "simulate --plan did not say so"
+# A plan as --scans: its poses alone, the same prediction as when it was proposed.
+expect_exit 0 "plan of a plan" "$LPCAL" plan --scans "$WORK/proposed.json" --config "$WORK/config.json" \
+  --out "$WORK/replanned.json"
+# (The poses pass through the file's numbers: 1e-9 relative is far above their rounding.)
+f1=$(grep -o '"f": [-0-9.e]*' "$WORK/proposed.json" | head -1 | cut -c6-)
+f2=$(grep -o '"f": [-0-9.e]*' "$WORK/replanned.json" | head -1 | cut -c6-)
+awk -v a="$f1" -v b="$f2" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a > 0 && d <= 1e-9 * a) }' \
+  || fail "plan of a plan: f's std $f2, proposed $f1"
 expect_exit 2 "simulate plan profiles" "$LPCAL" simulate --plan "$WORK/proposed.json" --profiles 5 \
   --out-dir "$WORK/proposed2"
 expect_msg "do not apply with --plan" "simulate plan profiles"

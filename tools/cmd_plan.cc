@@ -84,7 +84,11 @@ int RunPlan(int argc, char** argv) {
       "within the stated limits that lower the predicted std of f, L, alpha and the\n"
       "hand-eye against the paper's plan (solver/plan_proposal.h); lpcal simulate --plan\n"
       "simulates them.",
-      {{"scans", "FILE", "the robot poses: a scans file (lpcal-scans/1)", ""},
+      {{"scans", "FILE",
+        "the robot poses: a scans file (lpcal-scans/1), or a plan (lpcal-plan/1: its poses "
+        "alone)",
+        ""},
+       {"image", "W,H", "with a plan as --scans: the camera's image size (pixels)", "659,494"},
        {"propose", "N", "propose N scans instead (the poses written to --out)", ""},
        {"profiles", "N", "--propose: profiles a scan (over the paper's 119 mm)", "53"},
        {"standoff", "MIN,MAX", "--propose: the stand-off range (mm; 100 = mid-range)", "75,125"},
@@ -105,10 +109,28 @@ int RunPlan(int argc, char** argv) {
   if (!args.Parse(argc, argv)) return 0;
   const std::string out_path = args.Required("out");
   if (args.Has("propose")) return ProposeAPlan(args, out_path);
-  InputFlags flags;
-  flags.require_free = true;
-  flags.check_data = false;  // the detections are not used
-  CommandInputs in = ReadCommandInputs(args, {out_path}, flags);
+  CommandInputs in;
+  if (args.Has("scans") && LooksLikePlanFile(args.Get("scans"))) {
+    // A plan's poses alone (lpcal plan --propose's, or edited): no detections needed.
+    in.scans_path = args.Get("scans");
+    in.config_path = args.Required("config");
+    RefuseOverwrite(out_path, in.scans_path);
+    RefuseOverwrite(out_path, in.config_path);
+    in.options = ParseConfig(ReadJsonFile(in.config_path), in.config_path, true);
+    if (args.Has("threads")) in.options.lm.threads = args.GetInt("threads");
+    const std::vector<double> image = ParseNumberList(args.Get("image"), "--image");
+    if (image.size() != 2 || !(image[0] >= 2 && image[0] <= 100000) ||
+        !(image[1] >= 2 && image[1] <= 100000)) {
+      throw UsageError("--image needs the image's width and height in pixels: W,H");
+    }
+    in.scans = ScansOfPlan(ReadPlanFile(in.scans_path), static_cast<int>(image[0]),
+                           static_cast<int>(image[1]));
+  } else {
+    InputFlags flags;
+    flags.require_free = true;
+    flags.check_data = false;  // the detections are not used
+    in = ReadCommandInputs(args, {out_path}, flags);
+  }
   const std::string refusal = PlanRefusal(in.scans, in.options);
   if (!refusal.empty()) throw UsageError(refusal);
   double sigma_v = in.options.uncertainty.u_v_px >= 0.0 ? in.options.uncertainty.u_v_px : 0.1;
