@@ -386,6 +386,11 @@ void WriteTruthFile(const SimulationOptions& o, const SimulationStats& st,
                          {"off_plate", st.off_plate},
                          {"off_image", st.off_image},
                          {"ambiguous", st.ambiguous}};
+  if (!o.poses.empty()) {  // explicit poses (lpcal simulate --plan): no profile count or step
+    truth["simulation"]["profiles_per_scan"] = nullptr;
+    truth["simulation"]["step_mm"] = nullptr;
+    truth["simulation"]["explicit_poses"] = true;
+  }
   if (o.arm) {  // model/arm.h
     truth["simulation"]["arm"] = {{"cell_seed", o.arm_cell_seed},
                                   {"joint_offset_deg", o.arm_errors.joint_offset_deg},

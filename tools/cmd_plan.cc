@@ -2,6 +2,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "io/config_io.h"
 #include "io/input_error.h"
@@ -16,6 +18,16 @@
 namespace lpcal {
 
 namespace {
+
+// --image W,H: the camera's image size in pixels.
+std::pair<int, int> ImageSize(const Args& args) {
+  const std::vector<double> image = ParseNumberList(args.Get("image"), "--image");
+  if (image.size() != 2 || !(image[0] >= 2 && image[0] <= 100000) ||
+      !(image[1] >= 2 && image[1] <= 100000)) {
+    throw UsageError("--image needs the image's width and height in pixels: W,H");
+  }
+  return {static_cast<int>(image[0]), static_cast<int>(image[1])};
+}
 
 int ProposeAPlan(const Args& args, const std::string& out_path) {
   if (args.Has("scans")) throw UsageError("--propose takes no --scans (it proposes the poses)");
@@ -34,6 +46,9 @@ int ProposeAPlan(const Args& args, const std::string& out_path) {
   po.max_ratio = args.GetDouble("max-ratio");
   po.sigma_v_px = options.uncertainty.u_v_px >= 0.0 ? options.uncertainty.u_v_px : 0.1;
   if (args.Has("sigma-v")) po.sigma_v_px = args.GetDouble("sigma-v");
+  const std::pair<int, int> image = ImageSize(args);
+  po.width = image.first;
+  po.height = image.second;
   if (const std::string e = po.Check(); !e.empty()) throw UsageError(e);
   const PoseConvention convention =
       ParseChoice("--pose-convention", args.Get("pose-convention"), PoseConvention::kXyzFixedDeg);
@@ -88,7 +103,8 @@ int RunPlan(int argc, char** argv) {
         "the robot poses: a scans file (lpcal-scans/1), or a plan (lpcal-plan/1: its poses "
         "alone)",
         ""},
-       {"image", "W,H", "with a plan as --scans: the camera's image size (pixels)", "659,494"},
+       {"image", "W,H", "with a plan as --scans, and --propose: the camera's image size (pixels)",
+        "659,494"},
        {"propose", "N", "propose N scans instead (the poses written to --out)", ""},
        {"profiles", "N", "--propose: profiles a scan (over the paper's 119 mm)", "53"},
        {"standoff", "MIN,MAX", "--propose: the stand-off range (mm; 100 = mid-range)", "75,125"},
@@ -118,13 +134,8 @@ int RunPlan(int argc, char** argv) {
     RefuseOverwrite(out_path, in.config_path);
     in.options = ParseConfig(ReadJsonFile(in.config_path), in.config_path, true);
     if (args.Has("threads")) in.options.lm.threads = args.GetInt("threads");
-    const std::vector<double> image = ParseNumberList(args.Get("image"), "--image");
-    if (image.size() != 2 || !(image[0] >= 2 && image[0] <= 100000) ||
-        !(image[1] >= 2 && image[1] <= 100000)) {
-      throw UsageError("--image needs the image's width and height in pixels: W,H");
-    }
-    in.scans = ScansOfPlan(ReadPlanFile(in.scans_path), static_cast<int>(image[0]),
-                           static_cast<int>(image[1]));
+    const std::pair<int, int> image = ImageSize(args);
+    in.scans = ScansOfPlan(ReadPlanFile(in.scans_path), image.first, image.second);
   } else {
     InputFlags flags;
     flags.require_free = true;
