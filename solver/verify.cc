@@ -351,6 +351,20 @@ VerifyResult VerifyCalibration(const ScanSet& scans, const CalibrationOptions& r
   const InformationSums huber =
       AccumulateInformation(obs, fit.values, options.plate, surface, FinalStageLoss(options, fit),
                             form, options.uncertainty, options.lm.threads);
+  // The plate's pose must be determined by the new scans (the tests project it out).
+  {
+    int rank = 0;
+    Mahalanobis(Eigen::VectorXd::Zero(kPoseSize), Sub(huber.H, PlateIndices(), PlateIndices()),
+                &rank);
+    if (rank < kPoseSize) {
+      out.computed = false;
+      out.warnings.push_back("these scans do not determine the plate's pose (" +
+                             std::to_string(kPoseSize - rank) +
+                             " direction(s) undetermined): scan the plate from more "
+                             "orientations (the calibration's plan)");
+      return out;
+    }
+  }
   const double sigma_v_first =
       huber.noise.triplets >= kMinNoiseTriplets && huber.noise.sigma_v > 0.0 ? huber.noise.sigma_v
       : calibration_sigma_v_px > 0.0 ? calibration_sigma_v_px
@@ -366,20 +380,6 @@ VerifyResult VerifyCalibration(const ScanSet& scans, const CalibrationOptions& r
   out.sigma_v_px = out.sigma_v_measured           ? sums.noise.sigma_v
                    : calibration_sigma_v_px > 0.0 ? calibration_sigma_v_px
                                                   : fit.covariance.sigma_v_px;
-  // The plate's pose must be determined by the new scans (the tests project it out).
-  {
-    int rank = 0;
-    Mahalanobis(Eigen::VectorXd::Zero(kPoseSize), Sub(sums.H, PlateIndices(), PlateIndices()),
-                &rank);
-    if (rank < kPoseSize) {
-      out.computed = false;
-      out.warnings.push_back("these scans do not determine the plate's pose (" +
-                             std::to_string(kPoseSize - rank) +
-                             " direction(s) undetermined): scan the plate from more "
-                             "orientations (the calibration's plan)");
-      return out;
-    }
-  }
   const ConsistencyModel model =
       BuildConsistencyModel(sums, held, Ccc, out.sigma_v_px, options.uncertainty);
 
