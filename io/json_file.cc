@@ -16,6 +16,14 @@ using ojson = nlohmann::ordered_json;
 
 ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
 
+ojson ParamNumbersJson(const ParamVector& values, const ParamFlags& include) {
+  ojson j = ojson::object();
+  for (int i = 0; i < kNumParams; ++i) {
+    if (include[i]) j[ParamName(i)] = NumberOrNull(values[i]);
+  }
+  return j;
+}
+
 ojson ParseJsonText(std::istream& in, const std::string& name) {
   // The parser callback sees every object's keys: a key given twice would otherwise be
   // resolved silently (nlohmann keeps one), so it is an error naming the object. Each frame

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "model/parameters.h"
+
 namespace lpcal {
 
 // Reads a whole JSON file (throws InputError naming the file and the parse error, or a key
@@ -23,6 +25,9 @@ void WriteJsonFile(const nlohmann::ordered_json& j, const std::string& path);
 
 // v as a JSON number, or null when it is NaN or infinite (JSON has no such numbers).
 nlohmann::ordered_json NumberOrNull(double v);
+// {"f": value or null, ...} over the parameters with `include` (JsonReader::ParamNumbers
+// reads it back).
+nlohmann::ordered_json ParamNumbersJson(const ParamVector& values, const ParamFlags& include);
 
 }  // namespace lpcal
 

@@ -36,6 +36,30 @@ double JsonReader::Number(const ojson& j, const std::string& place) const {
   return v;
 }
 
+ParamVector JsonReader::ParamNumbers(const ojson& j, const std::string& place) const {
+  ParamVector out;
+  out.fill(std::nan(""));
+  ExpectObject(j, place);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::optional<int> i = FindParam(it.key());
+    if (!i) Fail(place + "." + it.key(), "is not a parameter");
+    out[*i] = NumberOrNull(*it, place + "." + it.key());
+  }
+  return out;
+}
+
+const JsonReader::ojson& JsonReader::Required(const ojson& j, const char* key,
+                                              const std::string& place) const {
+  const ojson* v = Find(j, key);
+  if (!v) Fail(Join(place, key), "is missing");
+  return *v;
+}
+
+void JsonReader::ExpectFormat(const ojson& j, const char* format) const {
+  const std::string is = String(Required(j, "format", ""), "format");
+  if (is != format) Fail("format", std::string("must be \"") + format + "\" (is \"" + is + "\")");
+}
+
 double JsonReader::NumberOrNull(const ojson& j, const std::string& place) const {
   if (j.is_null()) return std::nan("");
   if (!j.is_number()) Fail(place, "must be a number or null, is " + TypeName(j));

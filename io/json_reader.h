@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/input_error.h"
+#include "model/parameters.h"
 
 namespace lpcal {
 
@@ -41,6 +42,14 @@ class JsonReader {
   bool Bool(const ojson& j, const std::string& place) const;
   std::string String(const ojson& j, const std::string& place) const;
   int Param(const ojson& j, const std::string& place) const;  // a parameter's name: its index
+  // {"f": number or null, ...}: every key a parameter's name; the parameters absent and
+  // those null read as NaN.
+  ParamVector ParamNumbers(const ojson& j, const std::string& place) const;
+
+  // j[key], failing "is missing" at place.key when absent.
+  const ojson& Required(const ojson& j, const char* key, const std::string& place) const;
+  // The top-level "format" must be `format`.
+  void ExpectFormat(const ojson& j, const char* format) const;
 
   // A choice (solver/types.h, io/pose_convention.h) by its name: any enum E with
   // FromString(name, E*) and Choices(E).

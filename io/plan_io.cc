@@ -12,33 +12,6 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-ojson StdObject(const ParamVector& std, const ParamFlags& free) {
-  ojson j = ojson::object();
-  for (int i = 0; i < kNumParams; ++i) {
-    if (free[i]) j[ParamName(i)] = NumberOrNull(std[i]);
-  }
-  return j;
-}
-
-// {"name": std or null, ...} into `out` (NaN elsewhere).
-void ReadStdObject(const JsonReader& r, const ojson& j, const std::string& place,
-                   ParamVector* out) {
-  out->fill(std::nan(""));
-  r.ExpectObject(j, place);
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::optional<int> i = FindParam(it.key());
-    if (!i) r.Fail(place + "." + it.key(), "is not a parameter");
-    (*out)[*i] = r.NumberOrNull(*it, place + "." + it.key());
-  }
-}
-
-const ojson& Required(const JsonReader& r, const ojson& j, const char* key,
-                      const std::string& place) {
-  const ojson* v = JsonReader::Find(j, key);
-  if (!v) r.Fail(JsonReader::Join(place, key), "is missing");
-  return *v;
-}
-
 }  // namespace
 
 PlanRecord RecordOfPlan(const ScanSet& scans, const PlanPrediction& prediction,
@@ -89,9 +62,9 @@ void WritePlanFile(const PlanRecord& plan, const std::string& path) {
   ojson j = {{"format", kPlanFormat},
              {"pose_convention", ToString(plan.convention)},
              {"scans", scans},
-             {"predicted_std", StdObject(plan.predicted_std, free)},
-             {"predicted_std_robot", StdObject(plan.predicted_std_robot, free)},
-             {"predicted_std_independent", StdObject(plan.predicted_std_independent, free)},
+             {"predicted_std", ParamNumbersJson(plan.predicted_std, free)},
+             {"predicted_std_robot", ParamNumbersJson(plan.predicted_std_robot, free)},
+             {"predicted_std_independent", ParamNumbersJson(plan.predicted_std_independent, free)},
              {"undetermined", plan.undetermined},
              {"sigma_v_px", plan.sigma_v_px},
              {"u_robot_mm", plan.u_robot_mm},
@@ -108,19 +81,16 @@ PlanRecord ReadPlanFile(const std::string& path) {
   const JsonReader r(path);
   r.ExpectObject(j, "");
   PlanRecord p;
-  const std::string format = r.String(Required(r, j, "format", ""), "format");
-  if (format != kPlanFormat) {
-    r.Fail("format", std::string("must be \"") + kPlanFormat + "\" (is \"" + format + "\")");
-  }
-  p.convention = r.Choice(Required(r, j, "pose_convention", ""), "pose_convention",
+  r.ExpectFormat(j, kPlanFormat);
+  p.convention = r.Choice(r.Required(j, "pose_convention", ""), "pose_convention",
                           PoseConvention::kXyzFixedDeg);
   const int n = PoseNumbers(p.convention);
-  const ojson& scans = r.ExpectArray(Required(r, j, "scans", ""), "scans");
+  const ojson& scans = r.ExpectArray(r.Required(j, "scans", ""), "scans");
   for (size_t s = 0; s < scans.size(); ++s) {
     const std::string at = "scans[" + std::to_string(s) + "]";
     const ojson& scan = r.ExpectObject(scans[s], at);
-    p.scan_ids.push_back(r.String(Required(r, scan, "id", at), at + ".id"));
-    const ojson& poses = r.ExpectArray(Required(r, scan, "poses", at), at + ".poses");
+    p.scan_ids.push_back(r.String(r.Required(scan, "id", at), at + ".id"));
+    const ojson& poses = r.ExpectArray(r.Required(scan, "poses", at), at + ".poses");
     if (poses.empty()) r.Fail(at + ".poses", "is empty (no profile)");
     std::vector<Rigid3<double>> rigid;
     for (size_t k = 0; k < poses.size(); ++k) {
@@ -139,12 +109,12 @@ PlanRecord ReadPlanFile(const std::string& path) {
     }
     p.poses.push_back(std::move(rigid));
   }
-  ReadStdObject(r, Required(r, j, "predicted_std", ""), "predicted_std", &p.predicted_std);
+  p.predicted_std = r.ParamNumbers(r.Required(j, "predicted_std", ""), "predicted_std");
   if (const ojson* v = JsonReader::Find(j, "predicted_std_robot")) {
-    ReadStdObject(r, *v, "predicted_std_robot", &p.predicted_std_robot);
+    p.predicted_std_robot = r.ParamNumbers(*v, "predicted_std_robot");
   }
   if (const ojson* v = JsonReader::Find(j, "predicted_std_independent")) {
-    ReadStdObject(r, *v, "predicted_std_independent", &p.predicted_std_independent);
+    p.predicted_std_independent = r.ParamNumbers(*v, "predicted_std_independent");
   }
   auto number = [&](const char* key, double* out) {
     if (const ojson* v = JsonReader::Find(j, key)) *out = r.NumberOrNull(*v, key);

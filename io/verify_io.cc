@@ -11,13 +11,6 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-const ojson& Required(const JsonReader& r, const ojson& j, const char* key,
-                      const std::string& place) {
-  const ojson* v = JsonReader::Find(j, key);
-  if (!v) r.Fail(JsonReader::Join(place, key), "is missing");
-  return *v;
-}
-
 ojson PoseObject(const std::array<double, 6>& x) {
   ojson j = ojson::object();
   for (int k = 0; k < kPoseSize; ++k) j[ParamName(kPlateOffset + k)] = NumberOrNull(x[k]);
@@ -27,10 +20,10 @@ ojson PoseObject(const std::array<double, 6>& x) {
 void ReadPose(const JsonReader& r, const ojson& parent, const char* key, const std::string& place,
               std::array<double, 6>* out) {
   const std::string at = JsonReader::Join(place, key);
-  const ojson& j = r.ExpectObject(Required(r, parent, key, place), at);
+  const ojson& j = r.ExpectObject(r.Required(parent, key, place), at);
   for (int k = 0; k < kPoseSize; ++k) {
     const char* name = ParamName(kPlateOffset + k);
-    (*out)[k] = r.NumberOrNull(Required(r, j, name, at), JsonReader::Join(at, name));
+    (*out)[k] = r.NumberOrNull(r.Required(j, name, at), JsonReader::Join(at, name));
   }
 }
 
@@ -57,39 +50,25 @@ ojson TestObject(const ParameterTest& t) {
 ParameterTest ReadTest(const JsonReader& r, const ojson& parent, const char* key,
                        const std::string& place) {
   const std::string at = JsonReader::Join(place, key);
-  const ojson& j = r.ExpectObject(Required(r, parent, key, place), at);
+  const ojson& j = r.ExpectObject(r.Required(parent, key, place), at);
   ParameterTest t;
-  const std::vector<std::string> names =
-      Strings(r, Required(r, j, "parameters", at), JsonReader::Join(at, "parameters"));
-  for (size_t k = 0; k < names.size(); ++k) {
-    const std::optional<int> i = FindParam(names[k]);
-    if (!i) r.Fail(at + ".parameters[" + std::to_string(k) + "]", "is not a parameter");
-    t.params.push_back(*i);
-  }
-  t.dof = r.Integer(Required(r, j, "dof", at), JsonReader::Join(at, "dof"));
-  t.d2 = r.NumberOrNull(Required(r, j, "d2", at), JsonReader::Join(at, "d2"));
-  t.threshold = r.NumberOrNull(Required(r, j, "threshold", at), JsonReader::Join(at, "threshold"));
-  t.p_value = r.NumberOrNull(Required(r, j, "p_value", at), JsonReader::Join(at, "p_value"));
-  t.passed = r.Bool(Required(r, j, "passed", at), JsonReader::Join(at, "passed"));
+  const std::string names = JsonReader::Join(at, "parameters");
+  const ojson& a = r.ExpectArray(r.Required(j, "parameters", at), names);
+  for (size_t k = 0; k < a.size(); ++k)
+    t.params.push_back(r.Param(a[k], names + "[" + std::to_string(k) + "]"));
+  t.dof = r.Integer(r.Required(j, "dof", at), JsonReader::Join(at, "dof"));
+  t.d2 = r.NumberOrNull(r.Required(j, "d2", at), JsonReader::Join(at, "d2"));
+  t.threshold = r.NumberOrNull(r.Required(j, "threshold", at), JsonReader::Join(at, "threshold"));
+  t.p_value = r.NumberOrNull(r.Required(j, "p_value", at), JsonReader::Join(at, "p_value"));
+  t.passed = r.Bool(r.Required(j, "passed", at), JsonReader::Join(at, "passed"));
   return t;
 }
 
-ojson ShiftObject(const ParamVector& x) {
-  ojson j = ojson::object();
-  for (int i = 0; i < kNumParams; ++i) {
-    if (!std::isnan(x[i])) j[ParamName(i)] = x[i];
-  }
-  return j;
-}
-
-void ReadShift(const JsonReader& r, const ojson& j, const std::string& place, ParamVector* out) {
-  out->fill(std::nan(""));
-  r.ExpectObject(j, place);
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::optional<int> i = FindParam(it.key());
-    if (!i) r.Fail(place + "." + it.key(), "is not a parameter");
-    (*out)[*i] = r.Number(*it, place + "." + it.key());
-  }
+// Where x is a number (not NaN): the parameters tested.
+ParamFlags Tested(const ParamVector& x) {
+  ParamFlags f{};
+  for (int i = 0; i < kNumParams; ++i) f[i] = !std::isnan(x[i]);
+  return f;
 }
 
 }  // namespace
@@ -167,8 +146,8 @@ void WriteVerifyFile(const VerifyRecord& r, const std::string& path) {
               {{"all", TestObject(r.parameters)},
                {"hand_eye", TestObject(r.hand_eye)},
                {"intrinsics", TestObject(r.intrinsics)},
-               {"shift", ShiftObject(r.parameter_shift)},
-               {"shift_std", ShiftObject(r.parameter_shift_std)}}},
+               {"shift", ParamNumbersJson(r.parameter_shift, Tested(r.parameter_shift))},
+               {"shift_std", ParamNumbersJson(r.parameter_shift_std, Tested(r.parameter_shift))}}},
              {"plate",
               {{"tested", r.plate_tested},
                {"in_place", r.plate_in_place},
@@ -187,32 +166,29 @@ VerifyRecord ReadVerifyFile(const std::string& path) {
   const JsonReader r(path);
   r.ExpectObject(j, "");
   VerifyRecord v;
-  const std::string format = r.String(Required(r, j, "format", ""), "format");
-  if (format != kVerifyFormat) {
-    r.Fail("format", std::string("must be \"") + kVerifyFormat + "\" (is \"" + format + "\")");
-  }
-  v.holds = r.Bool(Required(r, j, "holds", ""), "holds");
-  v.cause = r.Choice(Required(r, j, "likely_cause", ""), "likely_cause", LikelyCause::kNone);
-  v.false_alarm = r.Number(Required(r, j, "false_alarm", ""), "false_alarm");
-  v.reasons = Strings(r, Required(r, j, "reasons", ""), "reasons");
+  r.ExpectFormat(j, kVerifyFormat);
+  v.holds = r.Bool(r.Required(j, "holds", ""), "holds");
+  v.cause = r.Choice(r.Required(j, "likely_cause", ""), "likely_cause", LikelyCause::kNone);
+  v.false_alarm = r.Number(r.Required(j, "false_alarm", ""), "false_alarm");
+  v.reasons = Strings(r, r.Required(j, "reasons", ""), "reasons");
   if (const ojson* c = JsonReader::Find(j, "calibration")) {
     r.ExpectObject(*c, "calibration");
-    v.calibration_path = r.String(Required(r, *c, "file", "calibration"), "calibration.file");
-    v.calibration_sha256 = r.String(Required(r, *c, "sha256", "calibration"), "calibration.sha256");
+    v.calibration_path = r.String(r.Required(*c, "file", "calibration"), "calibration.file");
+    v.calibration_sha256 = r.String(r.Required(*c, "sha256", "calibration"), "calibration.sha256");
   }
   if (const ojson* s = JsonReader::Find(j, "scans_file")) v.scans_path = r.String(*s, "scans_file");
-  v.dev_mm = r.NumberOrNull(Required(r, j, "dev_mm", ""), "dev_mm");
+  v.dev_mm = r.NumberOrNull(r.Required(j, "dev_mm", ""), "dev_mm");
   if (const ojson* x = JsonReader::Find(j, "calibration_dev_mm"))
     v.calibration_dev_mm = r.NumberOrNull(*x, "calibration_dev_mm");
   if (const ojson* x = JsonReader::Find(j, "detection_std_px"))
     v.sigma_v_px = r.NumberOrNull(*x, "detection_std_px");
   if (const ojson* x = JsonReader::Find(j, "detection_std_measured"))
     v.sigma_v_measured = r.Bool(*x, "detection_std_measured");
-  const ojson& c = r.ExpectObject(Required(r, j, "consistency", ""), "consistency");
+  const ojson& c = r.ExpectObject(r.Required(j, "consistency", ""), "consistency");
   auto num = [&](const ojson& o, const char* key, const std::string& place) {
-    return r.NumberOrNull(Required(r, o, key, place), JsonReader::Join(place, key));
+    return r.NumberOrNull(r.Required(o, key, place), JsonReader::Join(place, key));
   };
-  v.consistent = r.Bool(Required(r, c, "consistent", "consistency"), "consistency.consistent");
+  v.consistent = r.Bool(r.Required(c, "consistent", "consistency"), "consistency.consistent");
   v.alpha_consistency = num(c, "false_alarm", "consistency");
   v.statistic_mm2 = num(c, "statistic_mm2", "consistency");
   v.expected_mm2 = num(c, "expected_mm2", "consistency");
@@ -221,12 +197,12 @@ VerifyRecord ReadVerifyFile(const std::string& path) {
   const double points = num(c, "points", "consistency");
   if (!(points >= 0.0)) r.Fail("consistency.points", "must be a count");
   v.points = static_cast<size_t>(points);
-  const ojson& scans = r.ExpectArray(Required(r, c, "scans", "consistency"), "consistency.scans");
+  const ojson& scans = r.ExpectArray(r.Required(c, "scans", "consistency"), "consistency.scans");
   for (size_t k = 0; k < scans.size(); ++k) {
     const std::string at = "consistency.scans[" + std::to_string(k) + "]";
     const ojson& s = r.ExpectObject(scans[k], at);
     VerifyRecord::Scan out;
-    out.id = r.String(Required(r, s, "id", at), at + ".id");
+    out.id = r.String(r.Required(s, "id", at), at + ".id");
     const double n = num(s, "points", at);
     if (!(n >= 0.0)) r.Fail(at + ".points", "must be a count");
     out.points = static_cast<size_t>(n);
@@ -234,19 +210,19 @@ VerifyRecord ReadVerifyFile(const std::string& path) {
     out.expected_mm2 = num(s, "expected_mm2", at);
     out.threshold_mm2 = num(s, "threshold_mm2", at);
     out.mean_mm = num(s, "mean_mm", at);
-    out.disagrees = r.Bool(Required(r, s, "disagrees", at), at + ".disagrees");
+    out.disagrees = r.Bool(r.Required(s, "disagrees", at), at + ".disagrees");
     v.scans.push_back(std::move(out));
   }
-  const ojson& t = r.ExpectObject(Required(r, j, "parameters", ""), "parameters");
+  const ojson& t = r.ExpectObject(r.Required(j, "parameters", ""), "parameters");
   v.parameters = ReadTest(r, t, "all", "parameters");
   v.hand_eye = ReadTest(r, t, "hand_eye", "parameters");
   v.intrinsics = ReadTest(r, t, "intrinsics", "parameters");
-  ReadShift(r, Required(r, t, "shift", "parameters"), "parameters.shift", &v.parameter_shift);
-  ReadShift(r, Required(r, t, "shift_std", "parameters"), "parameters.shift_std",
-            &v.parameter_shift_std);
-  const ojson& p = r.ExpectObject(Required(r, j, "plate", ""), "plate");
-  v.plate_tested = r.Bool(Required(r, p, "tested", "plate"), "plate.tested");
-  v.plate_in_place = r.Bool(Required(r, p, "in_place", "plate"), "plate.in_place");
+  v.parameter_shift = r.ParamNumbers(r.Required(t, "shift", "parameters"), "parameters.shift");
+  v.parameter_shift_std =
+      r.ParamNumbers(r.Required(t, "shift_std", "parameters"), "parameters.shift_std");
+  const ojson& p = r.ExpectObject(r.Required(j, "plate", ""), "plate");
+  v.plate_tested = r.Bool(r.Required(p, "tested", "plate"), "plate.tested");
+  v.plate_in_place = r.Bool(r.Required(p, "in_place", "plate"), "plate.in_place");
   ReadPose(r, p, "located", "plate", &v.plate_located);
   ReadPose(r, p, "shift", "plate", &v.plate_shift);
   ReadPose(r, p, "shift_std", "plate", &v.plate_shift_std);

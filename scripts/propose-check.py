@@ -8,7 +8,8 @@ simulations of each plan (lpcal simulate --preset PRESET --plan, new noise and r
 per seed) calibrated from Table A1's start. Prints, per criterion parameter, each plan's
 predicted std and the spread of its calibrations, and the two ratios proposed / paper (the
 spread of RUNS runs is itself uncertain by ~1/sqrt(2 RUNS): 16 % at 20).
-Usage: scripts/propose-check.py [preset] [runs] [profiles]   (default paper 20 53: ~12 min)
+Usage: scripts/propose-check.py [preset] [runs] [profiles]   (default paper 20 53: 11 min measured, with
+other work running)
 """
 import json
 import math

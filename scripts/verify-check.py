@@ -14,7 +14,8 @@ new noise and new robot errors (seeds 2..), each verified with and without --pla
 Prints, per case, how many of the runs failed (exit 1), T / E[T], and for the H0 cases the
 share of the tests' p-values below 0.1 (0.1 expected) and their mean (0.5).
 Usage: scripts/verify-check.py [preset] [profiles] [H0 runs] [power runs] [cases]
-(default paper 53 20 5 all: ~20 min on 2 cores; cases e.g. recal,same)
+(default paper 53 20 5, every case; cases e.g. recal,same. A run is one simulation and two
+verifies, ~7 s each at 53 profiles; recal adds a simulation and a calibration)
 """
 import json
 import os

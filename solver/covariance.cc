@@ -66,26 +66,20 @@ void EvaluateProfile(const Observations& obs, const ProfileObservation& po,
   CHECK(cost->Evaluate(parameters, out->r.data(), jacobians));
 }
 
-// One scan's share of the sums (deterministic: its profiles in order).
+// One scan's share of the sums (deterministic: its profiles in order): what is kept per scan
+// (ScanInformation, the header) and what only adds up.
 struct ScanSums {
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(P, P);    // R^T R = H (QR of the scan's J)
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, 6);    // J^T J_eta over the scan
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6, 6);    // J_eta^T J_eta over the scan
-  Eigen::MatrixXd Es = Eigen::MatrixXd::Zero(6, 6);   // sum s_i^2 eta eta^T
-  double s4 = 0.0;                                    // sum s_i^4
-  double sum_r = 0.0;                                 // sum r_i
-  Eigen::VectorXd Jr = Eigen::VectorXd::Zero(P);      // J^T r
-  double jitter4 = 0.0;                               // sum_profiles |G_j^T G_j|_F^2
-  Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(P, P);  // sum_profiles (J^T G_j)(J^T G_j)^T
-  Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(P, P);   // sum s_i^2 a a^T
-  double s2 = 0.0;                                    // sum s_i^2
-  double g2 = 0.0;                                    // sum |g|^2 (the jitter's trace)
-  Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);    // sum over pulled points psi^2 a a^T
+  ScanInformation info;
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(P, P);  // R^T R = H (QR of the scan's J)
+  Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);  // sum over pulled points psi^2 a a^T
   Eigen::MatrixXd Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);  // sum a dr/dg
-  double sum_sq = 0.0;
-  size_t points = 0;
   size_t pulled = 0;
+  ScanSums() {
+    info.H = info.Hs = info.Jit = Eigen::MatrixXd::Zero(P, P);
+    info.C = Eigen::MatrixXd::Zero(P, 6);
+    info.E = info.Es = Eigen::MatrixXd::Zero(6, 6);
+    info.Jr = Eigen::VectorXd::Zero(P);
+  }
 };
 
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
@@ -98,6 +92,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   const double* parameters[3] = {intr, he, pl};
   const Rigid3<double> flange_from_sensor = RigidFromPose(he);
   const SensorTrig<double> trig = SensorTrigOf(intr);
+  ScanInformation& info = out->info;
   ProfileEvaluation pe;
   const std::vector<double>& r = pe.r;
   const std::vector<double>& scales = pe.scales;
@@ -151,30 +146,30 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       const Eigen::Vector3d l(lever[0], lever[1], lever[2]);
       Eigen::Matrix<double, 6, 1> eta;
       eta << g, l.cross(g);
-      out->H.noalias() += a * a.transpose();
+      info.H.noalias() += a * a.transpose();
       for (int g = 0; g < kNumPlateTolerances; ++g) {
         if (tolerances[g] && std::isfinite(dr_dg[g][i])) out->Hg.col(g) += a * dr_dg[g][i];
       }
       accepted.row(rows++) = a.transpose();
       if (std::isfinite(scales[i])) {  // no root (an outlier within the gate): no weight
         const double s2 = scales[i] * scales[i];
-        out->Hs.noalias() += s2 * a * a.transpose();
-        out->s2 += s2;
-        out->s4 += s2 * s2;
-        out->Es.noalias() += s2 * eta * eta.transpose();
+        info.Hs.noalias() += s2 * a * a.transpose();
+        info.sum_s2 += s2;
+        info.sum_s4 += s2 * s2;
+        info.Es.noalias() += s2 * eta * eta.transpose();
       }
-      out->C.noalias() += a * eta.transpose();
-      out->E.noalias() += eta * eta.transpose();
+      info.C.noalias() += a * eta.transpose();
+      info.E.noalias() += eta * eta.transpose();
       D.noalias() += a * g.transpose();
       GtG.noalias() += g * g.transpose();
-      out->g2 += g.squaredNorm();
-      out->sum_sq += r[i] * r[i];
-      out->sum_r += r[i];
-      out->Jr.noalias() += r[i] * a;
-      ++out->points;
+      info.g2 += g.squaredNorm();
+      info.sum_sq += r[i] * r[i];
+      info.sum_r += r[i];
+      info.Jr.noalias() += r[i] * a;
+      ++info.points;
     }
-    out->Jit.noalias() += D * D.transpose();
-    out->jitter4 += GtG.squaredNorm();
+    info.Jit.noalias() += D * D.transpose();
+    info.jitter4 += GtG.squaredNorm();
     AppendRows(accepted.topRows(rows), &out->R);
   }
 }
@@ -212,34 +207,21 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.O = Eigen::MatrixXd::Zero(P, P);
   sums.Jr = Eigen::VectorXd::Zero(P);
   if (tolerances[0] || tolerances[1]) sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
-  for (const ScanSums& s : per_scan) {  // in scan order: the same sums on any thread count
+  for (ScanSums& scan : per_scan) {  // in scan order: the same sums on any thread count
+    const ScanInformation& s = scan.info;
     sums.H += s.H;
-    AppendRows(s.R, &sums.R);
+    AppendRows(scan.R, &sums.R);
     sums.Hs += s.Hs;
-    sums.sum_s2 += s.s2;
+    sums.sum_s2 += s.sum_s2;
     sums.B += s.C * u_diag.asDiagonal() * s.C.transpose() + uj2 * s.Jit;
     sums.trace_robot += (u_diag.asDiagonal() * s.E).trace() + uj2 * s.g2;
     sums.sum_sq += s.sum_sq;
     sums.points += s.points;
-    sums.O += s.O;
-    if (sums.Hg.size() > 0) sums.Hg += s.Hg;
-    sums.pulled += s.pulled;
     sums.Jr += s.Jr;
-    ScanInformation scan;
-    scan.points = s.points;
-    scan.sum_sq = s.sum_sq;
-    scan.sum_r = s.sum_r;
-    scan.sum_s2 = s.s2;
-    scan.sum_s4 = s.s4;
-    scan.g2 = s.g2;
-    scan.jitter4 = s.jitter4;
-    scan.H = s.H;
-    scan.Hs = s.Hs;
-    scan.Jit = s.Jit;
-    scan.C = s.C;
-    scan.E = s.E;
-    scan.Es = s.Es;
-    sums.scans.push_back(std::move(scan));
+    sums.O += scan.O;
+    if (sums.Hg.size() > 0) sums.Hg += scan.Hg;
+    sums.pulled += scan.pulled;
+    sums.scans.push_back(std::move(scan.info));
   }
   sums.noise = MeasureDetectionNoise(obs, values, plate, threads);
   return sums;

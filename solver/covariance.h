@@ -119,6 +119,7 @@ struct ScanInformation {
   Eigen::MatrixXd C;     // J^T J_eta (kNumParams x 6)
   Eigen::MatrixXd E;     // J_eta^T J_eta (6 x 6)
   Eigen::MatrixXd Es;    // sum s_i^2 eta_i eta_i^T (6 x 6)
+  Eigen::VectorXd Jr;    // J^T r (kNumParams)
 };
 
 // The accumulated second moments, over all kNumParams columns (parameter units).

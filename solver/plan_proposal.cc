@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "solver/covariance.h"
 #include "solver/data_checks.h"
@@ -17,12 +18,26 @@ namespace {
 
 constexpr int P = kNumParams;
 
-// One candidate scan's sums at candidate_profiles profiles (the header).
+// A scan's share of a plan's information sums (solver/covariance.h), scaled to the plan's
+// profiles (the header); a plan's sums are its scans' added.
+struct Contribution {
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P), Hs = Eigen::MatrixXd::Zero(P, P),
+                  B = Eigen::MatrixXd::Zero(P, P);
+  double sum_s2 = 0.0, trace_robot = 0.0, points = 0.0;
+  void Add(const Contribution& c, double sign) {
+    H += sign * c.H;
+    Hs += sign * c.Hs;
+    B += sign * c.B;
+    sum_s2 += sign * c.sum_s2;
+    trace_robot += sign * c.trace_robot;
+    points += sign * c.points;
+  }
+};
+
 struct CandidateSums {
   ScanPlanEntry entry;
-  size_t points = 0;
-  Eigen::MatrixXd H, Hs, C, Jit;
-  double sum_s2 = 0.0, trace_rigid = 0.0, g2 = 0.0;
+  size_t points = 0;  // on the plate at candidate_profiles profiles
+  Contribution share;
 };
 
 SimulationOptions NominalScans(const CalibrationOptions& config, const ProposalOptions& o,
@@ -34,14 +49,15 @@ SimulationOptions NominalScans(const CalibrationOptions& config, const ProposalO
   return so;
 }
 
+// `rho`: the plan's profiles over the candidate's (the header's scaling; 1 by default).
 CandidateSums EvaluateCandidate(const CalibrationOptions& config, const ProposalOptions& o,
-                                const ScanPlanEntry& e) {
+                                const ScanPlanEntry& e, double rho) {
   CandidateSums c;
   c.entry = e;
   const int profiles = o.candidate_profiles > 0 ? o.candidate_profiles : o.profiles;
   const SimulationOutput sim = Simulate(NominalScans(config, o, {e}, profiles));
   ReductionOptions reduction = config.reduction;
-  reduction.dN = 1;  // the candidate's few profiles all count; the scaling takes dN
+  reduction.dN = 1;  // the candidate's profiles all count; the scaling takes dN
   const Observations obs = BuildObservations(sim.scans, config.clip, reduction);
   c.points = obs.NumPoints();
   if (c.points == 0) return c;
@@ -50,50 +66,32 @@ CandidateSums EvaluateCandidate(const CalibrationOptions& config, const Proposal
       AccumulateInformation(obs, config.values, config.plate, surface, PointLoss::Squared(),
                             config.lm.final_stage_residual, config.uncertainty, 1);
   CHECK_EQ(s.scans.size(), 1u);
-  const ScanInformation& si = s.scans[0];
-  c.H = si.H;
-  c.Hs = si.Hs;
-  c.C = si.C;
-  c.Jit = si.Jit;
-  c.sum_s2 = si.sum_s2;
-  c.g2 = si.g2;
-  const double ut2 = config.uncertainty.u_robot_mm * config.uncertainty.u_robot_mm;
-  const double ur = config.uncertainty.u_robot_deg * kDegToRad;
-  Eigen::Matrix<double, 6, 1> u;
-  u << ut2, ut2, ut2, ur * ur, ur * ur, ur * ur;
-  c.trace_rigid = (u.asDiagonal() * si.E).trace();
+  // B = C U C^T + u_j^2 Jit: the rigid part grows with rho^2, the jitter's with rho.
+  const double uj2 = config.uncertainty.u_jitter_mm * config.uncertainty.u_jitter_mm;
+  const Eigen::MatrixXd jitter = uj2 * s.scans[0].Jit;
+  c.share.H = rho * s.H;
+  c.share.Hs = rho * s.Hs;
+  c.share.B = rho * rho * (s.B - jitter) + rho * jitter;
+  c.share.sum_s2 = rho * s.sum_s2;
+  c.share.trace_robot = rho * s.trace_robot;
+  c.share.points = rho * static_cast<double>(s.points);
   return c;
 }
 
-// The std of each parameter for a plan made of these candidates (NaN: undetermined or not
-// free).
-ParamVector PlanStd(const std::vector<const CandidateSums*>& plan, const CalibrationOptions& config,
-                    double rho, double sigma_v) {
-  const UncertaintyOptions& uo = config.uncertainty;
-  const double ut2 = uo.u_robot_mm * uo.u_robot_mm;
-  const double ur = uo.u_robot_deg * kDegToRad;
-  const double uj2 = uo.u_jitter_mm * uo.u_jitter_mm;
-  Eigen::Matrix<double, 6, 1> u;
-  u << ut2, ut2, ut2, ur * ur, ur * ur, ur * ur;
+// The std of each parameter from a plan's sums (NaN: undetermined or not free).
+ParamVector PlanStd(const Contribution& plan, const CalibrationOptions& config, double sigma_v) {
   InformationSums sums;
-  sums.H = Eigen::MatrixXd::Zero(P, P);
-  sums.Hs = Eigen::MatrixXd::Zero(P, P);
-  sums.B = Eigen::MatrixXd::Zero(P, P);
-  double points = 0.0;
-  for (const CandidateSums* c : plan) {
-    sums.H += rho * c->H;
-    sums.Hs += rho * c->Hs;
-    sums.B += rho * rho * c->C * u.asDiagonal() * c->C.transpose() + rho * uj2 * c->Jit;
-    sums.sum_s2 += rho * c->sum_s2;
-    sums.trace_robot += rho * (c->trace_rigid + uj2 * c->g2);
-    points += rho * static_cast<double>(c->points);
-  }
-  sums.points = static_cast<size_t>(points);
+  sums.H = plan.H;
+  sums.Hs = plan.Hs;
+  sums.B = plan.B;
+  sums.sum_s2 = plan.sum_s2;
+  sums.trace_robot = plan.trace_robot;
+  sums.points = static_cast<size_t>(plan.points);
   sums.noise.sigma_v = sigma_v;
   sums.noise.triplets = kMinNoiseTriplets;
   sums.sum_sq = sigma_v * sigma_v * sums.sum_s2 + sums.trace_robot;
-  const CovarianceEstimate cov =
-      CovarianceFromInformation(sums, config.optimize, config.weight, uo, config.stated_u);
+  const CovarianceEstimate cov = CovarianceFromInformation(sums, config.optimize, config.weight,
+                                                           config.uncertainty, config.stated_u);
   ParamVector out;
   for (int i = 0; i < P; ++i) out[i] = cov.Std(i);
   return out;
@@ -213,32 +211,36 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
         twin[k] = true;
     }
   }
-  std::vector<CandidateSums> all(grid.size());
-  ParallelFor(grid.size(), config.lm.threads, [&](size_t begin, size_t end) {
-    for (size_t k = begin; k < end; ++k) all[k] = EvaluateCandidate(config, o, grid[k]);
-  });
-  // The field of view: against the level scan at the same stand-off.
-  std::vector<const CandidateSums*> kept;
-  for (size_t k = 0; k < all.size(); ++k) {
-    const CandidateSums& c = all[k];
-    if (twin[k]) continue;
-    size_t level = 0;
-    for (const CandidateSums& l : all) {
-      if (l.entry.standoff_mm == c.entry.standoff_mm && l.entry.rx_deg == 0.0 &&
-          l.entry.ry_deg == 0.0)
-        level = std::max(level, l.points);
-    }
-    if (c.points > 0 && static_cast<double>(c.points) >= o.min_points_share * level)
-      kept.push_back(&c);
-  }
-  out.candidates = kept.size();
   const int candidate_profiles = o.candidate_profiles > 0 ? o.candidate_profiles : o.profiles;
   const double rho = std::ceil(static_cast<double>(o.profiles) / std::max(1, config.reduction.dN)) /
                      candidate_profiles;
+  std::vector<CandidateSums> all(grid.size());
+  ParallelFor(grid.size(), config.lm.threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) all[k] = EvaluateCandidate(config, o, grid[k], rho);
+  });
+  // The field of view: against the level scan at the same stand-off.
+  std::map<double, size_t> level;  // stand-off: the level scan's points
+  for (const CandidateSums& c : all) {
+    if (c.entry.rx_deg == 0.0 && c.entry.ry_deg == 0.0) {
+      level[c.entry.standoff_mm] = std::max(level[c.entry.standoff_mm], c.points);
+    }
+  }
+  std::vector<const CandidateSums*> kept;
+  for (size_t k = 0; k < all.size(); ++k) {
+    const CandidateSums& c = all[k];
+    if (!twin[k] && c.points > 0 &&
+        static_cast<double>(c.points) >= o.min_points_share * level[c.entry.standoff_mm])
+      kept.push_back(&c);
+  }
+  out.candidates = kept.size();
   // The paper plan's std: the targets.
   std::vector<const CandidateSums*> plan;
-  for (int k = 0; k < o.scans; ++k) plan.push_back(&all[first_paper + k % paper.size()]);
-  const ParamVector target = PlanStd(plan, config, rho, o.sigma_v_px);
+  Contribution total;
+  for (int k = 0; k < o.scans; ++k) {
+    plan.push_back(&all[first_paper + k % paper.size()]);
+    total.Add(plan.back()->share, 1.0);
+  }
+  const ParamVector target = PlanStd(total, config, o.sigma_v_px);
   for (int i : out.criterion) {
     if (!std::isfinite(target[i])) {
       out.warnings.push_back(std::string("the paper's plan leaves ") + ParamName(i) +
@@ -246,25 +248,32 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
       return out;
     }
   }
-  // Fedorov exchange.
+  // Fedorov exchange: scan k out of the running total, each candidate in its place.
   Score current = ScoreOf(target, target, out.criterion, o.max_ratio);
   for (out.sweeps = 0; out.sweeps < o.max_sweeps;) {
     ++out.sweeps;
     bool changed = false;
     for (int k = 0; k < o.scans; ++k) {
+      Contribution without = total;
+      without.Add(plan[k]->share, -1.0);
       const CandidateSums* best = plan[k];
       Score best_score = current;
       for (const CandidateSums* c : kept) {
         if (c == plan[k]) continue;
-        plan[k] = c;
+        Contribution with = without;
+        with.Add(c->share, 1.0);
         const Score s =
-            ScoreOf(PlanStd(plan, config, rho, o.sigma_v_px), target, out.criterion, o.max_ratio);
+            ScoreOf(PlanStd(with, config, o.sigma_v_px), target, out.criterion, o.max_ratio);
         if (Better(s, best_score)) {
           best = c;
           best_score = s;
         }
       }
-      plan[k] = best;
+      if (best != plan[k]) {
+        total = without;
+        total.Add(best->share, 1.0);
+        plan[k] = best;
+      }
       if (best_score.geometric_mean < current.geometric_mean - 1e-12) changed = true;
       current = best_score;
     }

@@ -289,7 +289,6 @@ VerifyResult VerifyCalibration(const ScanSet& scans, const CalibrationOptions& r
                                const std::atomic<bool>* cancel) {
   VerifyResult out;
   out.false_alarm = verify.false_alarm;
-  out.calibration_values = requested.values;
   if (const std::string e = verify.Check(); !e.empty()) {
     out.warnings.push_back("invalid verify options: " + e);
     return out;
@@ -345,16 +344,17 @@ VerifyResult VerifyCalibration(const ScanSet& scans, const CalibrationOptions& r
                                 ? ResidualForm::kHeight
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
-  // T over every point within kGateRms of the RMS the calibration predicts (a gross outlier
-  // beyond), not the final stage's Huber set: a moved hand-eye pushes many points past
-  // Huber's c, whose exclusion would hide it.
-  const InformationSums huber =
-      AccumulateInformation(obs, fit.values, options.plate, surface, FinalStageLoss(options, fit),
+  // T over every point within kGateRms x the located fit's DEV (a gross outlier beyond), not
+  // the final stage's Huber set: a moved hand-eye pushes many points past Huber's c, whose
+  // exclusion would hide it.
+  out.gate_mm = kGateRms * fit.dev_mm;
+  const InformationSums sums =
+      AccumulateInformation(obs, fit.values, options.plate, surface, PointLoss::Gated(out.gate_mm),
                             form, options.uncertainty, options.lm.threads);
   // The plate's pose must be determined by the new scans (the tests project it out).
   {
     int rank = 0;
-    Mahalanobis(Eigen::VectorXd::Zero(kPoseSize), Sub(huber.H, PlateIndices(), PlateIndices()),
+    Mahalanobis(Eigen::VectorXd::Zero(kPoseSize), Sub(sums.H, PlateIndices(), PlateIndices()),
                 &rank);
     if (rank < kPoseSize) {
       out.computed = false;
@@ -365,17 +365,6 @@ VerifyResult VerifyCalibration(const ScanSet& scans, const CalibrationOptions& r
       return out;
     }
   }
-  const double sigma_v_first =
-      huber.noise.triplets >= kMinNoiseTriplets && huber.noise.sigma_v > 0.0 ? huber.noise.sigma_v
-      : calibration_sigma_v_px > 0.0 ? calibration_sigma_v_px
-                                     : fit.covariance.sigma_v_px;
-  const double rms_h0 = std::sqrt(
-      BuildConsistencyModel(huber, held, Ccc, sigma_v_first, options.uncertainty).total.Mean() /
-      static_cast<double>(std::max<size_t>(1, huber.points)));
-  out.gate_mm = kGateRms * rms_h0;
-  const InformationSums sums =
-      AccumulateInformation(obs, fit.values, options.plate, surface, PointLoss::Gated(out.gate_mm),
-                            form, options.uncertainty, options.lm.threads);
   out.sigma_v_measured = sums.noise.triplets >= kMinNoiseTriplets && sums.noise.sigma_v > 0.0;
   out.sigma_v_px = out.sigma_v_measured           ? sums.noise.sigma_v
                    : calibration_sigma_v_px > 0.0 ? calibration_sigma_v_px

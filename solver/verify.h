@@ -6,10 +6,9 @@
 // rate.
 //
 // 1. Consistency (always). T = sum_i r_i^2 over the located fit's points within kGateRms
-//    times the RMS residual predicted under H0 (detection form, the final stage's surface:
-//    solver/covariance.h). Under H0 the residuals
-//    are x = e + J_eta eta + j + J_c dc: detection noise (var sigma_v^2 s_i^2), each scan's
-//    rigid robot error eta_k ~ N(0, U) and the jitter j (the calibration's stated accuracy,
+//    times its DEV (detection form, the final stage's surface: solver/covariance.h). Under H0 the
+//    residuals are x = e + J_eta eta + j + J_c dc: detection noise (var sigma_v^2 s_i^2), each
+//    scan's rigid robot error eta_k ~ N(0, U) and the jitter j (the calibration's stated accuracy,
 //    solver/covariance.h), and the calibration's own error dc ~ N(0, C_c) in the held
 //    parameters c; the plate fit removes their projection, r = A x, A = I - J_q H_qq^-1 J_q^T.
 //    With G = [J_eta,1 .. J_eta,K, J_c] and z = (eta_1 .. eta_K, dc) ~ N(0, W^2),
@@ -21,8 +20,10 @@
 //    variance 2 sigma_v^4 sum s_i^4 + 2 u_j^4 sum_profiles |G_j^T G_j|^2 + 4 sigma_v^2
 //    tr(W M_s W) + (kNoiseModelTolerance x the noise's mean)^2 (M_s = diag over the scans of sum
 //    s_i^2 eta_i eta_i^T and H_s,cc; the projections' corrections to the variance, O(6/N) relative,
-//    and the jitter-robot cross term are left out: each is below 1e-3 of the robot's 2 sum
-//    lambda_i^2 on the paper preset). E[T] equals the closed form tr(A Sigma) = sigma_v^2 (sum s^2
+//    and the jitter-robot cross term are left out: estimated from the paper preset's sizes, not
+//    measured, each below 1e-3 of the robot's 2 sum lambda_i^2; verify_test's Monte Carlo of the
+//    linear model, projections included and jitter absent, matches the variance to 0.3 %). E[T]
+//    equals the closed form tr(A Sigma) = sigma_v^2 (sum s^2
 //    - tr(H^-1 H_s,qq))
 //    + tr(U J_eta^T J_eta) - tr(H^-1 B_qq) + tr(C_c (H_cc - H_cq H^-1 H_qc)) (verify_test).
 //    The threshold is the (1 - alpha_T) quantile of seeded draws of that distribution; the
@@ -77,10 +78,11 @@
 
 namespace lpcal {
 
-// Test 1 counts the points within this many times the RMS residual the calibration predicts
-// (a first pass over the final stage's Huber set): under H0 a point beyond is a gross
-// outlier (the robot's per-scan error and the noise together reach 8 RMS with a chance
-// below 1e-9 for Gaussian errors).
+// Test 1 counts the points within this many times the located fit's DEV (the paper's gated
+// RMS deviation): under H0 a point beyond is a gross outlier (the robot's per-scan error and
+// the noise together reach 8 RMS with a chance below 1e-9 for Gaussian errors). The DEV is
+// the fit's RMS deviation, close to sqrt(T / N), which over the H0 runs of
+// docs/plan-and-verify.md lay within 0.77-1.32 x the RMS predicted (T / E[T] 0.59-1.75).
 constexpr double kGateRms = 8.0;
 // Test 1's Gaussian part: the detection noise's share of E[T] is known to this relative
 // standard uncertainty, one error common to every scan (sigma_v is measured on the flat tops
@@ -159,7 +161,6 @@ struct VerifyResult {
   ParameterTest parameters, hand_eye, intrinsics;
   // Test 3.
   bool plate_tested = false;
-  ParamVector calibration_values{};         // the calibration's parameters
   std::array<double, 6> plate_shift{};      // q_loc - q_cal (mm, deg)
   std::array<double, 6> plate_shift_std{};  // the roots of Cov(dq)'s diagonal
   double plate_d2 = 0.0, plate_threshold = 0.0, plate_p_value = 1.0;

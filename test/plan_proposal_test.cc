@@ -46,9 +46,9 @@ TEST(PlanProposalTest, WithinItsLimitsAndNoWorseThanThePaperPlan) {
   }
   std::printf("geometric mean %.3f, largest %.3f of the paper plan's\n", p.geometric_mean_ratio,
               p.max_ratio);
-  // The exchange starts from the paper's plan and takes only improvements, on exact sums:
-  // the exact predictions of both plans cannot be the other way round (the ratio of two
-  // predictions from the same code at the same cell; 1e-9 for rounding).
+  // The exchange starts from the paper's plan and takes only improvements, judged on the
+  // candidates' exact sums; the exact predictions of both plans (PredictPlan, the QR path)
+  // could come out the other way only by rounding: 1e-9.
   EXPECT_LE(p.geometric_mean_ratio, 1.0 + 1e-9);
   EXPECT_LE(p.max_ratio, s.options.max_ratio + 1e-9);
   // Six scans leave room: the paper's first six are one stand-off's five orientations and

@@ -16,6 +16,8 @@
 namespace lpcal {
 namespace {
 
+// The series and the continued fraction stop at 1e-16 to 1e-17 relative; 1e-12 leaves room
+// for lgamma and exp (k = 1: erfc's own accuracy and lgamma(1/2), 1e-10).
 TEST(VerifyTest, ChiSquareTailsMatchClosedFormsAndTables) {
   for (double x : {0.1, 1.0, 3.0, 10.0, 40.0}) {
     // k = 2: exp(-x/2); k = 6: exp(-x/2)(1 + x/2 + x^2/8); k = 1: erfc(sqrt(x/2)).
@@ -153,8 +155,7 @@ TEST(VerifyTest, ResidualDistributionMatchesAMonteCarlo) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 1.0);
   const int runs = 40000;
-  std::vector<double> T(runs), T0(runs);
-  std::vector<double> Tk0(runs);
+  std::vector<double> T(runs), Tk0(runs);
   for (int r = 0; r < runs; ++r) {
     Eigen::VectorXd x(N);
     for (int i = 0; i < N; ++i) x[i] = cell.sigma_v * cell.s[i] * n(rng);
@@ -171,34 +172,49 @@ TEST(VerifyTest, ResidualDistributionMatchesAMonteCarlo) {
     T[r] = res.squaredNorm();
     Tk0[r] = res.head(LinearCell::kPerScan).squaredNorm();
   }
-  double mean = 0.0, mean0 = 0.0;
-  for (int r = 0; r < runs; ++r) {
-    mean += T[r] / runs;
-    mean0 += Tk0[r] / runs;
-  }
-  double var = 0.0;
-  for (double t : T) var += (t - mean) * (t - mean) / (runs - 1);
-  // The mean of 40,000 draws errs by sd / 200; 4 of those.
-  EXPECT_NEAR(m.total.Mean(), mean, 4.0 * std::sqrt(var / runs));
-  EXPECT_NEAR(m.per_scan[0].Mean(), mean0, 0.02 * mean0);  // scan 0's share: 4 x its ~0.5 %
-  // The variance (without the model tolerance, which the Monte Carlo has not): the variance
-  // of 40,000 draws of a sum of a few scaled chi^2_1 errs by ~1.5 %; 8 %. The 0.99-quantile:
-  // the model's draws against the Monte Carlo's, each ~1 % uncertain; 5 %.
+  // Moments of the draws and the standard errors of the Monte Carlo's own estimates:
+  // sd / sqrt(n) for a mean, sqrt((m4 - var^2) / n) for a variance, and for the
+  // 0.99-quantile the half-width of the order statistics n (p +- sqrt(p (1 - p) / n)).
+  auto moments = [&](const std::vector<double>& x, double* mean, double* var, double* m4) {
+    *mean = *var = *m4 = 0.0;
+    for (double t : x) *mean += t / runs;
+    for (double t : x) {
+      const double d = t - *mean;
+      *var += d * d / (runs - 1);
+      *m4 += d * d * d * d / runs;
+    }
+  };
+  double mean, var, m4, mean0, var0, m40;
+  moments(T, &mean, &var, &m4);
+  moments(Tk0, &mean0, &var0, &m40);
+  auto quantile_se = [](const std::vector<double>& sorted, double p) {
+    const double h = std::sqrt(p * (1.0 - p) / static_cast<double>(sorted.size()));
+    return 0.5 * (Quantile(sorted, p + h) - Quantile(sorted, p - h));
+  };
+  const double se_mean = std::sqrt(var / runs), se_mean0 = std::sqrt(var0 / runs);
+  const double se_var = std::sqrt((m4 - var * var) / runs);
+  // Each within 4 of its standard errors.
+  EXPECT_NEAR(m.total.Mean(), mean, 4.0 * se_mean);
+  EXPECT_NEAR(m.per_scan[0].Mean(), mean0, 4.0 * se_mean0);  // scan 0's share
+  // The variance without the model tolerance (which the Monte Carlo has not).
   const Eigen::MatrixXd Hinv = cell.sums.H.block(kPlateOffset, kPlateOffset, 6, 6).inverse();
   const double noise_mean =
       cell.sigma_v * cell.sigma_v *
       (cell.sums.sum_s2 - (Hinv * cell.sums.Hs.block(kPlateOffset, kPlateOffset, 6, 6)).trace());
   ResidualDistribution exact = m.total;
   exact.gaussian_var -= std::pow(kNoiseModelTolerance * noise_mean, 2);
-  std::printf(
-      "T: mean %.6g (model %.6g), variance %.6g (model %.6g), robot and calibration "
-      "%.0f %% of the mean\n",
-      mean, exact.Mean(), var, exact.Variance(), 100.0 * exact.lambda.sum() / mean);
-  EXPECT_NEAR(exact.Variance(), var, 0.08 * var);
+  EXPECT_NEAR(exact.Variance(), var, 4.0 * se_var);
   std::sort(T.begin(), T.end());
-  const double q_mc = Quantile(T, 0.99);
-  const double q_model = Quantile(DrawSorted(exact, 100000, 1), 0.99);
-  EXPECT_NEAR(q_model, q_mc, 0.05 * q_mc);
+  const std::vector<double> model_draws = DrawSorted(exact, 100000, 1);
+  const double q_mc = Quantile(T, 0.99), q_model = Quantile(model_draws, 0.99);
+  const double se_q = std::hypot(quantile_se(T, 0.99), quantile_se(model_draws, 0.99));
+  std::printf(
+      "T: mean %.6g (model %.6g, se %.2g), scan 0 %.6g (model %.6g, se %.2g), variance %.6g "
+      "(model %.6g, se %.2g), 0.99-quantile %.6g (model %.6g, se %.2g); robot and calibration "
+      "%.0f %% of the mean\n",
+      mean, exact.Mean(), se_mean, mean0, m.per_scan[0].Mean(), se_mean0, var, exact.Variance(),
+      se_var, q_mc, q_model, se_q, 100.0 * exact.lambda.sum() / mean);
+  EXPECT_NEAR(q_model, q_mc, 4.0 * se_q);
 }
 
 // Detection-only scans of the paper plan at 20 profiles a scan: calibrated from seed 1, then
@@ -265,7 +281,11 @@ TEST_F(VerifyCellTest, AMovedPlateHoldsUnlessStatedUnmoved) {
   const VerifyResult free_plate = Verify(3, t, false);
   ASSERT_TRUE(free_plate.computed);
   EXPECT_TRUE(free_plate.holds);
-  EXPECT_NEAR(free_plate.plate_shift[0], 5.0, 0.05);  // the calibration's X_BR std is ~0.01
+  std::printf("plate X_BR shift %.5f mm, its std %.5f mm\n", free_plate.plate_shift[0],
+              free_plate.plate_shift_std[0]);
+  // Measured 4.99943 mm with a std of 0.00057 mm; 0.05 mm is far above that and far below the
+  // groove pitch (a located plate a whole pitch off would fail it).
+  EXPECT_NEAR(free_plate.plate_shift[0], 5.0, 0.05);
   const VerifyResult unmoved = Verify(3, t, true);
   EXPECT_FALSE(unmoved.holds);
   EXPECT_EQ(unmoved.cause, LikelyCause::kPlate);
@@ -281,8 +301,10 @@ TEST_F(VerifyCellTest, AMovedHandEyeFailsAndIsNamed) {
     for (const std::string& r : v.reasons) std::printf("%s\n", r.c_str());
     EXPECT_FALSE(v.holds) << ParamName(param);
     EXPECT_EQ(v.cause, LikelyCause::kHandEye) << ParamName(param);
-    // The one-step estimate of the change: within 5 % (the step is linear in the change to
-    // ~1e-3 and its std is ~1 % of it at 20 profiles a scan).
+    // The one-step estimate of the change, within 5 %: measured X_SZ 0.99737 mm (std 0.0023)
+    // and RX_SZ 0.10111 deg (std 0.0012), so 5 % is 4 std of RX_SZ's step and 22 of X_SZ's.
+    std::printf("%s: pulled %.5g, std %.3g\n", ParamName(param), v.parameter_shift[param],
+                v.parameter_shift_std[param]);
     EXPECT_NEAR(v.parameter_shift[param], delta, 0.05 * delta) << ParamName(param);
   }
 }

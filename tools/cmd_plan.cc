@@ -29,12 +29,29 @@ std::pair<int, int> ImageSize(const Args& args) {
   return {static_cast<int>(image[0]), static_cast<int>(image[1])};
 }
 
-int ProposeAPlan(const Args& args, const std::string& out_path) {
-  if (args.Has("scans")) throw UsageError("--propose takes no --scans (it proposes the poses)");
+// --config read on its own (no scans file to read with it), --threads applied.
+CalibrationOptions ReadNominalCell(const Args& args, const std::string& out_path) {
   const std::string config_path = args.Required("config");
   RefuseOverwrite(out_path, config_path);
   CalibrationOptions options = ParseConfig(ReadJsonFile(config_path), config_path, true);
   if (args.Has("threads")) options.lm.threads = args.GetInt("threads");
+  return options;
+}
+
+// The detection noise a plan states: --sigma-v, else the configuration's u_v_px, else 0.1 px.
+double StatedSigmaV(const Args& args, const CalibrationOptions& options) {
+  double sigma_v = options.uncertainty.u_v_px >= 0.0 ? options.uncertainty.u_v_px : 0.1;
+  if (args.Has("sigma-v")) sigma_v = args.GetDouble("sigma-v");
+  if (!(sigma_v > 0.0 && sigma_v < 100.0)) {
+    throw UsageError("--sigma-v must be a positive number of pixels (below 100)");
+  }
+  return sigma_v;
+}
+
+int ProposeAPlan(const Args& args, const std::string& out_path) {
+  if (args.Has("scans")) throw UsageError("--propose takes no --scans (it proposes the poses)");
+  const std::string config_path = args.Required("config");
+  const CalibrationOptions options = ReadNominalCell(args, out_path);
   ProposalOptions po;
   po.scans = args.GetInt("propose");
   po.profiles = args.GetInt("profiles");
@@ -44,8 +61,7 @@ int ProposeAPlan(const Args& args, const std::string& out_path) {
   po.standoff_max_mm = standoff[1];
   po.tilt_max_deg = args.GetDouble("tilt-max");
   po.max_ratio = args.GetDouble("max-ratio");
-  po.sigma_v_px = options.uncertainty.u_v_px >= 0.0 ? options.uncertainty.u_v_px : 0.1;
-  if (args.Has("sigma-v")) po.sigma_v_px = args.GetDouble("sigma-v");
+  po.sigma_v_px = StatedSigmaV(args, options);
   const std::pair<int, int> image = ImageSize(args);
   po.width = image.first;
   po.height = image.second;
@@ -131,9 +147,7 @@ int RunPlan(int argc, char** argv) {
     in.scans_path = args.Get("scans");
     in.config_path = args.Required("config");
     RefuseOverwrite(out_path, in.scans_path);
-    RefuseOverwrite(out_path, in.config_path);
-    in.options = ParseConfig(ReadJsonFile(in.config_path), in.config_path, true);
-    if (args.Has("threads")) in.options.lm.threads = args.GetInt("threads");
+    in.options = ReadNominalCell(args, out_path);
     const std::pair<int, int> image = ImageSize(args);
     in.scans = ScansOfPlan(ReadPlanFile(in.scans_path), image.first, image.second);
   } else {
@@ -144,11 +158,7 @@ int RunPlan(int argc, char** argv) {
   }
   const std::string refusal = PlanRefusal(in.scans, in.options);
   if (!refusal.empty()) throw UsageError(refusal);
-  double sigma_v = in.options.uncertainty.u_v_px >= 0.0 ? in.options.uncertainty.u_v_px : 0.1;
-  if (args.Has("sigma-v")) sigma_v = args.GetDouble("sigma-v");
-  if (!(sigma_v > 0.0 && sigma_v < 100.0)) {
-    throw UsageError("--sigma-v must be a positive number of pixels (below 100)");
-  }
+  const double sigma_v = StatedSigmaV(args, in.options);
   const PlanPrediction p = PredictPlan(in.scans, in.options, sigma_v);
   if (!p.computed) {
     for (const std::string& w : p.warnings) std::fprintf(stderr, "lpcal plan: %s\n", w.c_str());

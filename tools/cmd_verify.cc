@@ -51,7 +51,7 @@ int RunVerify(int argc, char** argv) {
                  calib_path.c_str());
   }
   CalibrationOptions& options = in.options;
-  options.values = ReadParameterValues(calib_path);
+  options.values = calibration.configuration.values;  // the calibration's final values
   options.hand_eye_start = options.plate_start = StartSource::kGiven;
   VerifyOptions vo;
   vo.plate_unmoved = args.Flag("plate-unmoved");
