@@ -234,6 +234,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadEnum("linear_solver", &lm.linear_solver);
     s.ReadInteger("threads", &lm.threads);
     s.ReadBool("dev_every_iteration", &lm.dev_every_iteration);
+    s.ReadBool("compress_jacobian", &lm.compress_jacobian);
     s.ReadBool("pitch_shift_search", &lm.pitch_shift_search);
     s.ReadInteger("max_pitch_shift_reruns", &lm.max_pitch_shift_reruns);
     s.ReadNumber("gauge_threshold", &lm.gauge_threshold);
@@ -437,6 +438,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"linear_solver", ToString(o.lm.linear_solver)},
                  {"threads", o.lm.threads},
                  {"dev_every_iteration", o.lm.dev_every_iteration},
+                 {"compress_jacobian", o.lm.compress_jacobian},
                  {"pitch_shift_search", o.lm.pitch_shift_search},
                  {"max_pitch_shift_reruns", o.lm.max_pitch_shift_reruns},
                  {"gauge_threshold", o.lm.gauge_threshold},

@@ -17,6 +17,10 @@
 // from the plate's normal (10 deg tilt, 12 deg fan) and the groove walls are 53-61 deg steep,
 // so the line never grazes the surface and e' stays ~0.4 mm/px.
 //
+// Warm start: Newton may start at a row `start` other than v0 (the root found at the last
+// parameters, solver/profile_cost.h: one step instead of two or three near the optimum); the
+// reach is still measured from the detection v0, so a warm start finds what a cold one would.
+//
 // Used by the detection residual (solver/profile_cost.h), in double only: its derivative with
 // respect to the parameters is the implicit one, dv^/dp = -(de/dp) / e' at v^.
 #ifndef LPCAL_MODEL_COLUMN_ROOT_H_
@@ -50,10 +54,11 @@ struct ColumnRoot {
 // trig: SensorTrigOf(intrinsics), shared by the points of one evaluation.
 inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface& surface,
                                  const double* intrinsics, const SensorTrig<double>& trig,
-                                 const Rigid3<double>& plate_from_sensor, double u, double v0) {
+                                 const Rigid3<double>& plate_from_sensor, double u, double v0,
+                                 double start) {
   using J1 = ceres::Jet<double, 1>;
   ColumnRoot root;
-  double v = v0;
+  double v = start;
   for (int step = 0; step < kColumnRootMaxSteps; ++step) {
     J1 p_s[3], p_r[3];
     SensorPointFromPixel(intrinsics, trig, J1(u), J1(v, 0), p_s);
@@ -77,6 +82,13 @@ inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface&
     }
   }
   return root;
+}
+
+// Cold start: Newton from the detection itself.
+inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface& surface,
+                                 const double* intrinsics, const SensorTrig<double>& trig,
+                                 const Rigid3<double>& plate_from_sensor, double u, double v0) {
+  return FindColumnRoot(plate, surface, intrinsics, trig, plate_from_sensor, u, v0, v0);
 }
 
 inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface& surface,

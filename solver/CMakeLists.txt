@@ -1,4 +1,4 @@
-add_library(lpcal_solver calibration_options.cc observations.cc deviation.cc profile_cost.cc point_loss.cc
+add_library(lpcal_solver calibration_options.cc observations.cc deviation.cc profile_cost.cc compressed_cost.cc kernel_timing.cc point_loss.cc
                          calibrate.cc lm_calibration.cc reconstruct.cc powell.cc powell_calibration.cc
                          method_benchmark.cc data_checks.cc covariance.cc
                          identifiability.cc monte_carlo.cc simulation_config.cc

@@ -42,6 +42,11 @@ struct ReductionOptions {
   int dM = 1;
 };
 
+// The per-iteration log's DEV (dev_every_iteration) is over at most about this many points:
+// 1/8 of a full-density calibration (4.2 M), so the log costs 1/8 of an exact-DEV pass per
+// iteration; the DEV's relative std over 500,000 points is ~0.1 %, below its changes in a log.
+constexpr size_t kLogDevPoints = 500000;
+
 // Levenberg-Marquardt on the smooth plate, in stages of decreasing blend width.
 struct LmOptions {
   // Blend width b of the smooth plate (model/plate.h) per stage, wide to fine. Wide stages
@@ -121,8 +126,14 @@ struct LmOptions {
   // Ceres' linear solver (ceres::LinearSolverType names). DENSE_NORMAL_CHOLESKY measured
   // fastest here (docs/validation.md); CGNR needs no dense Jacobian (less memory).
   LinearSolver linear_solver = LinearSolver::kDenseNormalCholesky;
-  int threads = 0;                  // 0: all cores
-  bool dev_every_iteration = true;  // exact DEV in the per-iteration log (one extra pass)
+  int threads = 0;  // 0: all cores
+  // The exact DEV in the per-iteration log, over the stage's profiles thinned to at most
+  // ~kLogDevPoints points (every k-th of them; the DEV after each stage and the result's are
+  // over every point).
+  bool dev_every_iteration = true;
+  // Each profile's residual block handed to Ceres compressed (solver/compressed_cost.h): the
+  // same LM steps, a 19-row block per profile in place of ~650 rows.
+  bool compress_jacobian = true;
   // After every blend stage, the plate's whole-pitch shifts are scored (solver/pitch_shift.h)
   // and a clearly better one is taken and the stage run again from it (at most
   // max_pitch_shift_reruns times in one solve). Needs X_BR, Y_BR and Z_BR free.

@@ -82,6 +82,31 @@ struct ScanSums {
   }
 };
 
+// The columns of J that the observations' kind can fill (image_v: every camera intrinsic and
+// the poses, never sx, sz; sensor_xz: sx, sz and the poses): the others are zero by
+// construction, so the block products below leave them out.
+std::vector<int> StructuralColumns(bool sensor_xz) {
+  std::vector<int> cols;
+  for (int c = 0; c < P; ++c) {
+    const bool camera = c >= kIntrinsicOffset && c < kIntrinsicOffset + kNumCameraIntrinsics;
+    const bool factory = c == kSX || c == kSZ;
+    if ((sensor_xz && camera) || (!sensor_xz && factory)) continue;
+    cols.push_back(c);
+  }
+  return cols;
+}
+
+// The sums of one scan, profile by profile in blocks: with q = |cols| columns of J kept and
+// K = q + 3 + 1, the rows of a profile's accepted points
+//   M = [J_q | L | r]   (L_i = l_i x g_i, the rotation part of eta_i; r_i the residual)
+//   W = diag(s_i) [J_q | L]   (points with a finite scale; else a zero row)
+// give, through M^T M and W^T W (their triangular factors by Householder QR, stacked over
+// the profiles: the scan's R_M with R_M^T R_M = sum M^T M, and R_W; Eigen's QR of a 650 x 28
+// block runs ~4x faster here than its product M^T M), every sum of the
+// header: J^T J, J^T eta (eta_i = [g_i, L_i], g_i = -J_i over (X_BR, Y_BR, Z_BR)), eta^T eta,
+// J^T r; sum s^2 J^T J and sum s^2 eta eta^T; and per profile J^T G_j = -(J^T J)_(:, xyz),
+// G_j^T G_j = (J^T J)_(xyz, xyz). R of J is R_M's leading q x q block (QR's first columns
+// depend on the first columns only).
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
                     const ParamVector& values, const PlateGeometry& plate,
                     const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
@@ -93,10 +118,16 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   const Rigid3<double> flange_from_sensor = RigidFromPose(he);
   const SensorTrig<double> trig = SensorTrigOf(intr);
   ScanInformation& info = out->info;
+  const std::vector<int> cols = StructuralColumns(obs.sensor_xz);
+  const int q = static_cast<int>(cols.size());
+  const int K = q + 4;
+  int xyz = 0;  // the index of X_BR among cols (Y_BR, Z_BR follow)
+  while (cols[xyz] != kPlateOffset) ++xyz;
   ProfileEvaluation pe;
   const std::vector<double>& r = pe.r;
   const std::vector<double>& scales = pe.scales;
-  Eigen::MatrixXd accepted;  // the profile's accepted rows of J
+  Eigen::MatrixXd M, W, Rm = Eigen::MatrixXd::Zero(K, K), Rw = Eigen::MatrixXd::Zero(K - 1, K - 1);
+  Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(q, q);
   const bool detection = form == ResidualForm::kDetection;
   for (size_t k : profiles) {
     const ProfileObservation& po = obs.profiles[k];
@@ -117,9 +148,8 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       for (int i = 0; i < n; ++i) dr_dg[g][i] = (up[i] - down[i]) / (2.0 * kPlateStepMm);
     }
     const Rigid3<double> base_from_sensor = Compose(po.base_from_flange, flange_from_sensor);
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(P, 3);  // J^T G_j
-    Eigen::Matrix3d GtG = Eigen::Matrix3d::Zero();    // G_j^T G_j
-    accepted.resize(n, P);
+    M.resize(n, K);
+    W.resize(n, K - 1);
     int rows = 0;
     for (int i = 0; i < n; ++i) {
       const double e = std::abs(r[i]);
@@ -143,35 +173,61 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
                      base_from_sensor.R[3 * row + 1] * p_s[1] +
                      base_from_sensor.R[3 * row + 2] * p_s[2];
       }
-      const Eigen::Vector3d l(lever[0], lever[1], lever[2]);
-      Eigen::Matrix<double, 6, 1> eta;
-      eta << g, l.cross(g);
-      info.H.noalias() += a * a.transpose();
-      for (int g = 0; g < kNumPlateTolerances; ++g) {
-        if (tolerances[g] && std::isfinite(dr_dg[g][i])) out->Hg.col(g) += a * dr_dg[g][i];
+      const Eigen::Vector3d l = Eigen::Vector3d(lever[0], lever[1], lever[2]).cross(g);
+      for (int t = 0; t < q; ++t) M(rows, t) = a[cols[t]];
+      M.block<1, 3>(rows, q) = l.transpose();
+      M(rows, q + 3) = r[i];
+      for (int t = 0; t < kNumPlateTolerances; ++t) {
+        if (tolerances[t] && std::isfinite(dr_dg[t][i])) out->Hg.col(t) += a * dr_dg[t][i];
       }
-      accepted.row(rows++) = a.transpose();
-      if (std::isfinite(scales[i])) {  // no root (an outlier within the gate): no weight
-        const double s2 = scales[i] * scales[i];
-        info.Hs.noalias() += s2 * a * a.transpose();
-        info.sum_s2 += s2;
-        info.sum_s4 += s2 * s2;
-        info.Es.noalias() += s2 * eta * eta.transpose();
+      const double s = scales[i];
+      if (std::isfinite(s)) {  // no root (an outlier within the gate): no weight
+        W.row(rows) = s * M.row(rows).head(K - 1);
+        info.sum_s2 += s * s;
+        info.sum_s4 += s * s * s * s;
+      } else {
+        W.row(rows).setZero();
       }
-      info.C.noalias() += a * eta.transpose();
-      info.E.noalias() += eta * eta.transpose();
-      D.noalias() += a * g.transpose();
-      GtG.noalias() += g * g.transpose();
-      info.g2 += g.squaredNorm();
       info.sum_sq += r[i] * r[i];
       info.sum_r += r[i];
-      info.Jr.noalias() += r[i] * a;
       ++info.points;
+      ++rows;
     }
-    info.Jit.noalias() += D * D.transpose();
+    if (rows == 0) continue;
+    // The profile's M^T M from its own factor, for J^T G_j; then into the scan's.
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M.topRows(rows));
+    Eigen::MatrixXd Rp = Eigen::MatrixXd::Zero(K, K);
+    const int kr = std::min(rows, K);
+    Rp.topRows(kr) = qr.matrixQR().topRows(kr).triangularView<Eigen::Upper>();
+    const Eigen::MatrixXd D = -(Rp.leftCols(q).transpose() * Rp.middleCols(xyz, 3));  // J^T G_j
+    const Eigen::Matrix3d GtG = Rp.middleCols(xyz, 3).transpose() * Rp.middleCols(xyz, 3);
+    Jit.noalias() += D * D.transpose();
     info.jitter4 += GtG.squaredNorm();
-    AppendRows(accepted.topRows(rows), &out->R);
+    info.g2 += GtG.trace();
+    AppendRows(Rp, &Rm);
+    AppendRows(W.topRows(rows), &Rw);
   }
+  // Back to the header's layout: eta = [g, L] with g = -J_xyz.
+  const Eigen::MatrixXd MtM = Rm.transpose() * Rm;
+  const Eigen::MatrixXd WtW = Rw.transpose() * Rw;
+  Eigen::MatrixXd Keta = Eigen::MatrixXd::Zero(K - 1, 6);  // [J_q | L] -> eta
+  for (int t = 0; t < 3; ++t) {
+    Keta(xyz + t, t) = -1.0;
+    Keta(q + t, 3 + t) = 1.0;
+  }
+  const Eigen::MatrixXd Mj = MtM.topLeftCorner(K - 1, K - 1);
+  for (int t = 0; t < q; ++t) {
+    for (int u = 0; u < q; ++u) {
+      info.H(cols[t], cols[u]) = MtM(t, u);
+      info.Hs(cols[t], cols[u]) = WtW(t, u);
+      info.Jit(cols[t], cols[u]) = Jit(t, u);
+      out->R(cols[t], cols[u]) = Rm(t, u);
+    }
+    info.Jr[cols[t]] = MtM(t, K - 1);
+    info.C.row(cols[t]) = Mj.row(t) * Keta;
+  }
+  info.E = Keta.transpose() * Mj * Keta;
+  info.Es = Keta.transpose() * WtW * Keta;
 }
 
 }  // namespace
@@ -188,11 +244,15 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   std::vector<std::vector<size_t>> by_scan(n_scans);
   for (size_t k = 0; k < obs.profiles.size(); ++k) by_scan[obs.profiles[k].scan].push_back(k);
   std::vector<ScanSums> per_scan(n_scans);
-  ParallelFor(n_scans, threads, [&](size_t begin, size_t end) {
-    for (size_t s = begin; s < end; ++s) {
-      AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances, &per_scan[s]);
-    }
-  });
+  ParallelFor(
+      n_scans, threads,
+      [&](size_t begin, size_t end) {
+        for (size_t s = begin; s < end; ++s) {
+          AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances,
+                         &per_scan[s]);
+        }
+      },
+      1);  // one scan per chunk: 15 scans share the threads
   const double ut2 = options.u_robot_mm * options.u_robot_mm;
   const double ur = options.u_robot_deg * kDegToRad;
   const double ur2 = ur * ur;

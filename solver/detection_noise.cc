@@ -29,22 +29,23 @@ DetectionNoise MeasureDetectionNoise(const Observations& obs, const ParamVector&
                                      const PlateGeometry& plate, int threads) {
   using J1 = ceres::Jet<double, 1>;
   using J2 = ceres::Jet<double, 2>;
-  J1 intr[kNumIntrinsics], he[kPoseSize], pl[kPoseSize];
-  for (int i = 0; i < kNumIntrinsics; ++i) intr[i] = J1(values[kIntrinsicOffset + i]);
-  for (int i = 0; i < kPoseSize; ++i) {
-    he[i] = J1(values[kHandEyeOffset + i]);
-    pl[i] = J1(values[kPlateOffset + i]);
-  }
+  // The chain in double per profile, the Jet only on v (the slope de/dv).
+  const double* intr = values.data() + kIntrinsicOffset;
+  const SensorTrig<double> trig = SensorTrigOf(intr);
   std::vector<std::vector<double>> per_profile(obs.profiles.size());
   ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
     std::vector<std::pair<double, double>> flat;
     for (size_t k = begin; k < end; ++k) {
       const ProfileObservation& po = obs.profiles[k];
+      const Rigid3<double> T = PlateFromSensor(values.data() + kHandEyeOffset,
+                                               values.data() + kPlateOffset, po.base_from_flange);
       flat.clear();
       for (uint32_t i = po.begin; i < po.end; ++i) {
-        J1 p[3];
-        PlatePointOf(obs.sensor_xz, intr, he, pl, po.base_from_flange, J1(obs.A(i)),
-                     J1(obs.v[i], 0), p);
+        J1 ps[3], p[3];
+        SensorPointOf(obs.sensor_xz, intr, trig, J1(obs.A(i)), J1(obs.v[i], 0), ps);
+        for (int r = 0; r < 3; ++r) {
+          p[r] = T.R[3 * r] * ps[0] + T.R[3 * r + 1] * ps[1] + T.R[3 * r + 2] * ps[2] + T.t[r];
+        }
         if (!plate.Contains(p[0].a, p[1].a)) continue;
         const J2 h = PlateHeight(plate, J2(p[0].a, 0), J2(p[1].a, 1), 0.0);
         if (h.a != 0.0 || h.v[0] != 0.0 || h.v[1] != 0.0) continue;  // a groove's wall or floor

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/compressed_cost.h"
 #include "solver/covariance.h"
 #include "solver/detection_noise.h"
 #include "solver/deviation.h"
@@ -60,10 +61,11 @@ class ProgressCallback : public ceres::IterationCallback {
     r.blur_mm = plan_.surface.blur_mm;
     r.cost = summary.cost;
     r.dev_mm = std::nan("");
-    if (options_.lm.dev_every_iteration) {  // over the points of the stage
-      r.dev_mm =
-          ExactDev(problem_->observations(), problem_->values(), options_, plan_.profile_stride)
-              .dev_mm;
+    if (options_.lm.dev_every_iteration) {  // over the points of the stage, at most ~kLogDevPoints
+      const Observations& obs = problem_->observations();
+      const size_t points = obs.NumPoints() / static_cast<size_t>(plan_.profile_stride);
+      const int thin = static_cast<int>(std::max<size_t>(1, points / kLogDevPoints));
+      r.dev_mm = ExactDev(obs, problem_->values(), options_, plan_.profile_stride * thin).dev_mm;
     }
     r.seconds = context_.Seconds();
     outcome_->history.push_back(r);
@@ -90,10 +92,11 @@ class ProgressCallback : public ceres::IterationCallback {
 CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
     : obs_(obs), options_(options), values_(options.values) {}
 
-std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface,
-                                               int profile_stride) const {
+std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface, int profile_stride,
+                                               std::vector<double>* roots) const {
   CHECK_GE(profile_stride, 1);
   std::vector<double> slopes(obs_.NumPoints(), std::nan(""));
+  if (roots) roots->assign(obs_.NumPoints(), std::nan(""));
   const double* parameters[3] = {values_.data() + kIntrinsicOffset, values_.data() + kHandEyeOffset,
                                  values_.data() + kPlateOffset};
   ParallelFor(obs_.profiles.size(), options_.lm.threads, [&](size_t begin, size_t end) {
@@ -101,7 +104,8 @@ std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface,
       if (k % static_cast<size_t>(profile_stride) != 0) continue;
       const ProfileObservation& p = obs_.profiles[k];
       const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(obs_, p, options_.plate, surface));
-      cost->DetectionScales(parameters, slopes.data() + p.begin);
+      cost->DetectionScales(parameters, slopes.data() + p.begin,
+                            roots ? roots->data() + p.begin : nullptr);
     }
   });
   return slopes;
@@ -111,43 +115,61 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
                                                           const PointLoss& loss, int profile_stride,
                                                           bool extrinsics_only, ResidualForm form,
                                                           bool hold_hand_eye_rotation,
-                                                          std::vector<double> slopes) {
+                                                          std::vector<double> slopes,
+                                                          std::vector<double> roots) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   auto problem = std::make_unique<ceres::Problem>(po);
   const bool detection = form == ResidualForm::kDetection;
-  std::vector<std::unique_ptr<ProfileCost>> costs(obs_.profiles.size());
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs(obs_.profiles.size());
   // s_i at the current values, every used profile (the caller's, when it has them).
   scales_.clear();
-  if (detection) scales_ = slopes.empty() ? Slopes(surface, profile_stride) : std::move(slopes);
+  std::vector<double> own_roots;  // the roots found with the scales here
+  const bool own = slopes.empty();
+  if (detection) {
+    scales_ = own ? Slopes(surface, profile_stride, &own_roots) : std::move(slopes);
+  }
+  const std::vector<double>& kept = own ? own_roots : roots;
   CHECK(!detection || scales_.size() == obs_.NumPoints());
-  for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
-    const ProfileObservation& p = obs_.profiles[k];
-    costs[k].reset(ProfileCost::Of(obs_, p, options_.plate, surface, loss,
-                                   detection ? scales_.data() + p.begin : nullptr));
-  }
-  for (std::unique_ptr<ProfileCost>& cost : costs) {
-    if (cost) problem->AddResidualBlock(cost.release(), nullptr, intrinsics(), hand_eye(), plate());
-  }
+  CHECK(kept.empty() || kept.size() == obs_.NumPoints());
+  const double* at[3] = {intrinsics(), hand_eye(), plate()};
+  // The held columns of each block (a SubsetManifold's fixed indices; all: constant).
   struct Block {
     double* data;
     int offset, size;
   };
-  for (const Block& b :
-       {Block{intrinsics(), kIntrinsicOffset, kNumIntrinsics},
-        Block{hand_eye(), kHandEyeOffset, kPoseSize}, Block{plate(), kPlateOffset, kPoseSize}}) {
-    std::vector<int> fixed;
+  const Block blocks[3] = {Block{intrinsics(), kIntrinsicOffset, kNumIntrinsics},
+                           Block{hand_eye(), kHandEyeOffset, kPoseSize},
+                           Block{plate(), kPlateOffset, kPoseSize}};
+  std::vector<std::vector<int>> held(3);
+  for (int k = 0; k < 3; ++k) {
+    const Block& b = blocks[k];
     for (int i = 0; i < b.size; ++i) {
       const bool hold = (extrinsics_only && b.offset == kIntrinsicOffset) ||
                         (hold_hand_eye_rotation && b.offset == kHandEyeOffset && i >= 3);
-      if (hold || !options_.optimize[b.offset + i]) fixed.push_back(i);
+      if (hold || !options_.optimize[b.offset + i]) held[k].push_back(i);
     }
-    if (static_cast<int>(fixed.size()) == b.size) {
+  }
+  for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
+    const ProfileObservation& p = obs_.profiles[k];
+    ProfileCost* profile = ProfileCost::Of(obs_, p, options_.plate, surface, loss,
+                                           detection ? scales_.data() + p.begin : nullptr);
+    if (detection && !kept.empty()) profile->KeepRoots(at, kept.data() + p.begin);
+    ceres::CostFunction* cost = profile;
+    if (options_.lm.compress_jacobian) cost = new CompressedCost(cost, held);
+    costs[k].reset(cost);
+  }
+  for (std::unique_ptr<ceres::CostFunction>& cost : costs) {
+    if (cost) problem->AddResidualBlock(cost.release(), nullptr, intrinsics(), hand_eye(), plate());
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Block& b = blocks[k];
+    if (static_cast<int>(held[k].size()) == b.size) {
       problem->SetParameterBlockConstant(b.data);
-    } else if (!fixed.empty()) {
-      problem->SetManifold(b.data, new ceres::SubsetManifold(b.size, fixed));
+    } else if (!held[k].empty()) {
+      problem->SetManifold(b.data, new ceres::SubsetManifold(b.size, held[k]));
     }
   }
   return problem;
@@ -251,7 +273,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
   stage.profile_stride = ls.profile_stride;
   stage.residual = ls.form;
   PointLoss loss = PointLoss::Squared();
-  std::vector<double> slopes;  // the detection form's s_i, when computed here already
+  std::vector<double> slopes, roots;  // the detection form's s_i and v^_i, when computed here
   if (ls.is_final && options.lm.final_stage_gated) {
     stage.gate_mm = dev_before.gate_mm;
     loss = PointLoss::Gated(dev_before.gate_mm);
@@ -264,7 +286,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     } else if (options.lm.final_stage_loss == LossType::kHuber &&
                options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
                !obs.sensor_xz) {
-      slopes = cp->Slopes(ls.surface, ls.profile_stride);
+      slopes = cp->Slopes(ls.surface, ls.profile_stride, &roots);
       loss = PerPointHuber(obs, options, ls.surface, threads, *cp, slopes, robust_sigma);
     } else {
       loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
@@ -276,7 +298,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
   }
   std::unique_ptr<ceres::Problem> problem =
       cp->Build(ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form,
-                ls.hold_hand_eye_rotation, std::move(slopes));
+                ls.hold_hand_eye_rotation, std::move(slopes), std::move(roots));
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;

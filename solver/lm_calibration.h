@@ -53,17 +53,22 @@ class CalibrationProblem {
   // with `hold_hand_eye_rotation` also RX_SZ, RY_SZ, RZ_SZ.
   // The detection form's scales (solver/profile_cost.h) are taken at the current values
   // (`slopes`, when the caller has them from Slopes() with the same stride; else computed
-  // here) and kept here: the problem must not outlive this object or the next Build().
+  // here, with their roots) and kept here: the problem must not outlive this object or the
+  // next Build().
   std::unique_ptr<ceres::Problem> Build(const PlateSurface& surface, const PointLoss& loss,
                                         int profile_stride = 1, bool extrinsics_only = false,
                                         ResidualForm form = ResidualForm::kHeight,
                                         bool hold_hand_eye_rotation = false,
-                                        std::vector<double> slopes = {});
+                                        std::vector<double> slopes = {},
+                                        std::vector<double> roots = {});
 
   // s_i = de/dv of every point of every `profile_stride`-th profile at the current values
   // (the detection form's scales, ProfileCost::DetectionScales; NaN where no root or in the
   // profiles skipped), in the order of obs_'s points.
-  std::vector<double> Slopes(const PlateSurface& surface, int profile_stride = 1) const;
+  // `roots` (if given): the model's rows v^_i found with them (NaN where none), which Build
+  // hands to the stage's costs so that their first evaluation need not find them again.
+  std::vector<double> Slopes(const PlateSurface& surface, int profile_stride = 1,
+                             std::vector<double>* roots = nullptr) const;
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }

@@ -12,9 +12,13 @@ namespace lpcal {
 inline double Median(std::vector<double> x) {
   x.erase(std::remove_if(x.begin(), x.end(), [](double v) { return !std::isfinite(v); }), x.end());
   if (x.empty()) return std::nan("");
-  std::sort(x.begin(), x.end());
+  // The middle order statistics by selection (linear time; a full sort of a 4 M-point sample
+  // took ~0.4 s): the n/2-th, and for an even count the largest of those below it.
   const size_t n = x.size();
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+  std::nth_element(x.begin(), x.begin() + n / 2, x.end());
+  const double upper = x[n / 2];
+  if (n % 2) return upper;
+  return 0.5 * (*std::max_element(x.begin(), x.begin() + n / 2) + upper);
 }
 
 }  // namespace lpcal

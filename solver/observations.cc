@@ -54,8 +54,9 @@ int ResolveThreads(int threads) {
                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn) {
-  constexpr size_t kChunk = 64;
+void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn,
+                 size_t chunk) {
+  const size_t kChunk = std::max<size_t>(1, chunk);
   const size_t chunks = (n + kChunk - 1) / kChunk;
   threads = ResolveThreads(threads);
   threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(1, chunks)));

@@ -42,7 +42,9 @@ int ResolveThreads(int threads);
 
 // Runs fn(begin, end) over [0, n) in fixed chunks on `threads` threads (0: all cores).
 // The chunking does not depend on the thread count, so per-chunk results are deterministic.
-void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn);
+// `chunk`: items per chunk (a few large items, e.g. the scans: 1).
+void ParallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& fn,
+                 size_t chunk = 64);
 
 }  // namespace lpcal
 

@@ -63,12 +63,13 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
   const double* base_from_plate = parameters[2];
   const bool want_j = jacobians != nullptr && (jacobians[0] || jacobians[1] || jacobians[2]);
   const SensorTrig<double> trig = SensorTrigOf(intrinsics);
+  const bool reuse = SameRootParameters(parameters);
 
   if (!want_j) {
     const Rigid3<double> plate_from_sensor =
         PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
     for (int i = 0; i < n_; ++i) {
-      const DetectionRow row = Row(intrinsics, trig, plate_from_sensor, i);
+      const DetectionRow row = Row(intrinsics, trig, plate_from_sensor, i, reuse);
       double p[3];
       if (x_) {
         SensorPointFromXz(intrinsics, x_[i], row.v, p);
@@ -106,7 +107,7 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
 
   using J2 = ceres::Jet<double, 2>;
   for (int i = 0; i < n_; ++i) {
-    const DetectionRow row = Row(intrinsics, trig, Tv, i);
+    const DetectionRow row = Row(intrinsics, trig, Tv, i, reuse);
     JI ps[3];
     if (x_) {
       SensorPointFromXz(intrinsics, JI(x_[i]), JI(row.v), ps);
@@ -154,13 +155,45 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
+bool ProfileCost::SameRootParameters(double const* const* parameters) const {
+  if (scale_ == nullptr || x_ != nullptr) return false;
+  constexpr int kSizes[3] = {kNumIntrinsics, kPoseSize, kPoseSize};
+  bool same = roots_kept_;
+  for (int b = 0, k = 0; b < 3; ++b) {
+    for (int c = 0; c < kSizes[b]; ++c, ++k) {
+      same = same && root_parameters_[k] == parameters[b][c];
+      root_parameters_[k] = parameters[b][c];
+    }
+  }
+  if (!roots_kept_) {
+    root_v_.assign(n_, std::nan(""));
+    root_slope_.assign(n_, std::nan(""));
+    roots_kept_ = true;
+  }
+  return same;
+}
+
 ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const SensorTrig<double>& trig,
-                                           const Rigid3<double>& plate_from_sensor, int i) const {
+                                           const Rigid3<double>& plate_from_sensor, int i,
+                                           bool reuse) const {
   DetectionRow row;
   row.v = v_[i];
   if (scale_ == nullptr || x_ != nullptr || !std::isfinite(scale_[i])) return row;
-  const ColumnRoot root =
-      FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
+  ColumnRoot root;
+  if (reuse) {
+    root.found = std::isfinite(root_v_[i]);
+    root.v = root_v_[i];
+    root.slope = root_slope_[i];
+  } else {
+    const double start = std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
+    root =
+        FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i], start);
+    if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
+      root = FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
+    }
+    root_v_[i] = root.found ? root.v : std::nan("");
+    root_slope_[i] = root.slope;
+  }
   if (!root.found) return row;
   row.v = root.v;
   row.slope = scale_[i];
@@ -169,10 +202,23 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
   return row;
 }
 
-void ProfileCost::DetectionScales(double const* const* parameters, double* scales) const {
+void ProfileCost::KeepRoots(double const* const* parameters, const double* roots) const {
+  if (scale_ == nullptr || x_ != nullptr) return;
+  SameRootParameters(parameters);
+  for (int i = 0; i < n_; ++i) {
+    root_v_[i] = roots[i];
+    root_slope_[i] = std::isfinite(roots[i]) ? scale_[i] : std::nan("");
+  }
+}
+
+void ProfileCost::DetectionScales(double const* const* parameters, double* scales,
+                                  double* roots) const {
   const Rigid3<double> plate_from_sensor =
       PlateFromSensor(parameters[1], parameters[2], base_from_flange_);
   const SensorTrig<double> trig = SensorTrigOf(parameters[0]);
+  // A detection-form cost keeps these roots (SameRootParameters records the parameters).
+  const bool keep = scale_ != nullptr && x_ == nullptr;
+  if (keep) SameRootParameters(parameters);
   for (int i = 0; i < n_; ++i) {
     if (x_) {  // sensor_xz: de/dz = sz w^T R (0, 0, 1), w = (dRef/dX, dRef/dY, -1)
       double p[3];
@@ -187,6 +233,11 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
     const ColumnRoot root =
         FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor, u_[i], v_[i]);
     scales[i] = root.found ? root.slope : std::nan("");
+    if (roots) roots[i] = root.found ? root.v : std::nan("");
+    if (keep) {  // the roots at these parameters, for an evaluation at them (the header)
+      root_v_[i] = root.found ? root.v : std::nan("");
+      root_slope_[i] = root.slope;
+    }
   }
 }
 

@@ -38,6 +38,12 @@
 //   grad Ref_b(X_R, Y_R)                 per point, Jet<2>;
 //   de/dintr = w^T R dP_S/dintr,   de/dpose = w^T (dR P_S + dt),   w = (dRef/dX, dRef/dY, -1).
 // One block per profile is about 2x faster and 3x leaner than one per point at 4 M points.
+//
+// The detection form's roots v^_i are kept from one evaluation to the next (per point: the
+// root and its slope e'): at the same parameters (Ceres evaluates an accepted step's point
+// twice, its cost and then its Jacobian) they are reused as they are; at other parameters
+// Newton starts from them (model/column_root.h, warm start). So an object is not to be
+// evaluated from two threads at once (Ceres evaluates a block on one thread at a time).
 #ifndef LPCAL_SOLVER_PROFILE_COST_H_
 #define LPCAL_SOLVER_PROFILE_COST_H_
 
@@ -46,6 +52,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "model/plate.h"
 #include "model/pose.h"
@@ -85,7 +92,13 @@ class ProfileCost : public ceres::CostFunction {
   // s_i = de/dv at the model's row v^_i for the parameters given (mm per px), NaN where no
   // root is found: the scales of the detection form. sensor_xz: s_i = de/dz (1; the weight
   // of the noise of z in the covariance, solver/covariance.h; no detection form).
-  void DetectionScales(double const* const* parameters, double* scales) const;
+  // A detection-form cost keeps the roots found here for its next evaluation (the header);
+  // `roots` (if given) receives them, v^_i per point (NaN where none).
+  void DetectionScales(double const* const* parameters, double* scales,
+                       double* roots = nullptr) const;
+  // The roots v^_i at `parameters` found elsewhere (DetectionScales of another cost of the
+  // same points and surface), kept as this cost's own (detection form; else ignored).
+  void KeepRoots(double const* const* parameters, const double* roots) const;
 
  private:
   // Where point i is evaluated: its row, and d = offset + factor * e there (height form:
@@ -96,8 +109,11 @@ class ProfileCost : public ceres::CostFunction {
     double factor = 1.0;
     double slope = std::nan("");  // s_i (detection form), for a standardized loss
   };
+  // `reuse`: the parameters are those of the roots kept (the header).
   DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
-                   const Rigid3<double>& plate_from_sensor, int i) const;
+                   const Rigid3<double>& plate_from_sensor, int i, bool reuse) const;
+  // Whether the roots kept are at `parameters`; keeps them as the roots' parameters from now.
+  bool SameRootParameters(double const* const* parameters) const;
 
   const PlateGeometry plate_;
   const Rigid3<double> base_from_flange_;
@@ -108,6 +124,10 @@ class ProfileCost : public ceres::CostFunction {
   const PlateSurface surface_;
   const PointLoss loss_;
   const double* const scale_;
+  // The roots kept (detection form; NaN: none) and the parameters they were found at.
+  mutable std::vector<double> root_v_, root_slope_;
+  mutable double root_parameters_[kNumIntrinsics + 2 * kPoseSize];
+  mutable bool roots_kept_ = false;
 };
 
 }  // namespace lpcal

@@ -100,6 +100,37 @@ TEST(CalibrateTest, DetectionFormHasNoErrorsInVariablesBias) {
   EXPECT_EQ(h.stages.back().residual, ResidualForm::kHeight);
 }
 
+// The compressed residual blocks (solver/compressed_cost.h) hand Ceres the normal equations,
+// cost and gradient of the full blocks, so LM takes the same steps: the same iterations per
+// stage and the same estimate. Against the full problem (compress_jacobian false, Ceres' own
+// 18-column Jacobian of every point) on the paper preset at 20 profiles per scan: each
+// parameter within 1e-3 of its std (measured at full density: 8e-6 std at most; the two
+// differ only by the rounding of J^T J and J^T r, ~1e-12 relative, amplified by the
+// conditioning of f, L, alpha), the std within 1e-6 relative (the covariance pass does not
+// use Ceres' blocks), the iterations per stage equal (a different step would show as more).
+TEST(CalibrateTest, CompressedBlocksTakeTheFullProblemsSteps) {
+  SimulationOptions so = SmallSimulation("paper", 20);
+  so.seed = 5;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o = ConfigForSimulation(so, sim.scans).options;
+  o.lm.dev_every_iteration = false;
+  CalibrationOptions full = o;
+  full.lm.compress_jacobian = false;
+  const CalibrationResult c = lpcal::Calibrate(sim.scans, o);
+  const CalibrationResult f = lpcal::Calibrate(sim.scans, full);
+  ASSERT_TRUE(c.converged) << (c.warnings.empty() ? "" : c.warnings[0]);
+  ASSERT_TRUE(f.converged) << (f.warnings.empty() ? "" : f.warnings[0]);
+  ASSERT_EQ(c.stages.size(), f.stages.size());
+  for (size_t k = 0; k < c.stages.size(); ++k) {
+    EXPECT_EQ(c.stages[k].iterations, f.stages[k].iterations) << "stage " << k;
+  }
+  for (int p : f.covariance.params) {
+    const double sd = f.covariance.Std(p);
+    EXPECT_LT(std::abs(c.values[p] - f.values[p]), 1e-3 * sd) << ParamName(p);
+    EXPECT_NEAR(c.covariance.Std(p), sd, 1e-6 * sd) << ParamName(p);
+  }
+}
+
 // From Table A1 moved by the paper's randomization at its corner (+-5 deg, +-7.5 mm): Y_SZ
 // starts 13.3 mm off, past half the groove pitch, where a fit on the smooth plate alone locks
 // onto the neighbouring groove: on this very data with `blur_schedule_mm: []` it ends at DEV

@@ -110,6 +110,10 @@ grep -q "32x8: Powell/LM median wall time" "$WORK/out" || fail "bench table lack
 grep -q "\[4/4\] 32x8 powell" "$WORK/err" || fail "bench progress"
 expect_exit 0 "bench single" "$LPCAL" bench --single --scans "$WORK/scans.json" --config "$WORK/config.json"
 grep -q "peak memory" "$WORK/out" || fail "bench --single"
+# The per-stage table (one row per stage after its header) and the floor line.
+grep -q "^stage .*resid s .*jacob s" "$WORK/out" || fail "bench --single: no stage table"
+grep -Eq "^0 +[0-9.]+ +[0-9]+ +[0-9]+" "$WORK/out" || fail "bench --single: no stage row"
+grep -Eq "^floor .*Jacobian [0-9.]+ s \([0-9]+ ns\)" "$WORK/out" || fail "bench --single: no floor"
 # The basin: one near start here (a far one costs up to a minute; docs/benchmarks.md). Its
 # farthest parameter lies 3.09 std out (k1; 18 free parameters on 20 profiles), so "within 10"
 # judges the run, not the tail of the std.

@@ -339,5 +339,53 @@ TEST(ProfileCostTest, DetectionFormIsLinearInTheDetectionNoise) {
   EXPECT_GT(worst_height, 1e-4);
 }
 
+// The detection form's roots kept between evaluations (solver/profile_cost.h): at the same
+// parameters they are reused, at others Newton starts from them. Against a fresh cost (every
+// root from its detection) at parameters moved as an LM step would move them: the residuals
+// and Jacobians agree to 1e-9 (a root is converged to ~1e-11 px, kColumnRootTolerancePx's
+// quadratic error, model/column_root.h; 1e-9 mm leaves a factor 100 on the largest slopes of
+// a few mm/px), with and without Jacobians (the reused roots: the value and the Jacobian path
+// differ only by rounding); the Jacobians to 2e-5 relative: their factor s / e' takes e' at
+// Newton's last iterate, within one step (< 1e-4 px) of the root, whichever the start, so
+// they differ by e''/e' times that step: 3e-7 relative on flats and walls (e''/e' ~ 3e-3 per
+// px, column_root.h), measured up to 1.4e-6 on this fixture's points in the 5 um blend zones.
+TEST(ProfileCostTest, KeptRootsGiveTheColdStartsResiduals) {
+  const Fixture fx;
+  const PlateSurface surface(0.005);
+  const int n = static_cast<int>(fx.u.size());
+  std::vector<double> scales(n);
+  const ProfileCost probe(fx.plate, fx.pose, fx.u.data(), fx.v.data(), n, surface);
+  ParamVector p = fx.params;
+  const double* at[3] = {p.data() + kIntrinsicOffset, p.data() + kHandEyeOffset,
+                         p.data() + kPlateOffset};
+  probe.DetectionScales(at, scales.data());
+  const ProfileCost kept(fx.plate, fx.pose, fx.u.data(), fx.v.data(), n, surface,
+                         PointLoss::Squared(), scales.data());
+  std::vector<double> r(n), r2(n), j0(n * kNumIntrinsics), j1(n * kPoseSize), j2(n * kPoseSize);
+  double* jac[3] = {j0.data(), j1.data(), j2.data()};
+  ASSERT_TRUE(kept.Evaluate(at, r.data(), nullptr));
+  // A step: 0.05 mm, 0.01 deg and 1e-4 of f.
+  p[kXSZ] += 0.05;
+  p[kRYBR] += 0.01;
+  p[kF] += 1e-4 * p[kF];
+  ASSERT_TRUE(kept.Evaluate(at, r.data(), nullptr));  // warm: from the roots kept
+  ASSERT_TRUE(kept.Evaluate(at, r2.data(), jac));     // the same parameters: reused
+  const ProfileCost cold(fx.plate, fx.pose, fx.u.data(), fx.v.data(), n, surface,
+                         PointLoss::Squared(), scales.data());
+  std::vector<double> rc(n), c0(n * kNumIntrinsics), c1(n * kPoseSize), c2(n * kPoseSize);
+  double* cjac[3] = {c0.data(), c1.data(), c2.data()};
+  ASSERT_TRUE(cold.Evaluate(at, rc.data(), cjac));
+  int moved = 0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(r[i], rc[i], 1e-9) << i;
+    EXPECT_NEAR(r2[i], rc[i], 1e-9) << i;
+    moved += std::abs(rc[i]) > 1e-6;
+  }
+  EXPECT_GT(moved, n / 2);  // the step moved the residuals: the roots had to be found again
+  for (size_t k = 0; k < j0.size(); ++k) EXPECT_NEAR(j0[k], c0[k], 2e-5 * (1e-3 + std::abs(c0[k])));
+  for (size_t k = 0; k < j1.size(); ++k) EXPECT_NEAR(j1[k], c1[k], 2e-5 * (1e-3 + std::abs(c1[k])));
+  for (size_t k = 0; k < j2.size(); ++k) EXPECT_NEAR(j2[k], c2[k], 2e-5 * (1e-3 + std::abs(c2[k])));
+}
+
 }  // namespace
 }  // namespace lpcal

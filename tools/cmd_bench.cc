@@ -1,5 +1,6 @@
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +14,9 @@
 #include "io/scans_io.h"
 #include "solver/basin_benchmark.h"
 #include "solver/calibrate.h"
+#include "solver/kernel_timing.h"
 #include "solver/method_benchmark.h"
+#include "solver/observations.h"
 #include "tools/args.h"
 #include "tools/commands.h"
 
@@ -52,6 +55,34 @@ int RunSingle(const ScanSet& scans, const CalibrationOptions& options, double re
   std::printf("peak memory       %.0f MiB (max RSS)\n", PeakRssMiB());
   std::printf("DEV               %.5f mm, %s\n", r.dev_mm,
               r.converged ? "converged" : "NOT converged");
+  // Where the time goes (docs/benchmarks.md): each stage's share inside Ceres (its residual
+  // and Jacobian evaluations, linear solver, the rest: Ceres' bookkeeping and the log's DEV)
+  // and outside it (scales, loss, problem set-up, the DEV after the stage); then the floor.
+  std::printf("\n%-6s %8s %8s %6s %6s %9s %9s %8s %8s %9s %8s\n", "stage", "blend", "points",
+              "iter", "evals", "resid s", "jacob s", "linsol s", "other s", "outside s", "total s");
+  for (size_t k = 0; k < r.stages.size(); ++k) {
+    const StageRecord& s = r.stages[k];
+    const double other =
+        s.seconds_minimizer - s.seconds_residuals - s.seconds_jacobians - s.seconds_linear_solver;
+    std::printf("%-6zu %8.4g %8zu %6d %6ld %9.2f %9.2f %8.2f %8.2f %9.2f %8.2f\n", k,
+                s.blend_mm > 0.0 ? s.blend_mm : s.blur_mm,
+                r.points_in_data / static_cast<size_t>(std::max(1, s.profile_stride)), s.iterations,
+                s.evaluations, s.seconds_residuals, s.seconds_jacobians, s.seconds_linear_solver,
+                other, s.seconds - s.seconds_minimizer, s.seconds);
+  }
+  double stages_s = 0.0;
+  for (const StageRecord& s : r.stages) stages_s += s.seconds;
+  std::printf("between stages    %.2f s (gauge and pitch-shift searches, start attempts)\n",
+              r.seconds_solve - stages_s);
+  std::printf("uncertainty       %.2f s\n", r.seconds_uncertainty);
+  const Observations obs = BuildObservations(scans, options.clip, options.reduction);
+  const KernelTiming k = MeasureKernel(obs, r.values, options, options.lm.threads);
+  const double ns = 1e9 * k.threads / static_cast<double>(std::max<size_t>(1, k.points));
+  std::printf(
+      "floor (final stage's costs outside Ceres, %zu points, %d threads): residuals %.2f s "
+      "(%.0f ns/point/thread), Jacobian %.2f s (%.0f ns), compressed Jacobian %.2f s (%.0f ns)\n",
+      k.points, k.threads, k.residual_s, ns * k.residual_s, k.jacobian_s, ns * k.jacobian_s,
+      k.compressed_s, ns * k.compressed_s);
   return r.converged ? 0 : 1;
 }
 
