@@ -50,6 +50,9 @@ struct StageRecord {
   int iterations = 0;
   std::string termination;
   std::string message;  // Ceres' (or the Powell search's) reason for ending the stage
+  // The exact DEV after the stage: over every point for the last two stages of the plan (the
+  // final stage's gate comes from the one before it), over the stage's own profiles
+  // (profile_stride) before them.
   double dev_mm = 0.0;
   long evaluations = 0;  // LM: residual evaluations; Powell: merit evaluations
   double seconds = 0.0;

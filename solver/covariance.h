@@ -15,9 +15,10 @@
 // added to both estimates below. (Under the gate such a point does not pull at all: with
 // gross outliers the gated fit is the more exact, Huber's the smoother; docs/model.md, "Loss".)
 //
-// Square-root information. Beside H the accumulation keeps R, upper triangular with
-// R^T R = J^T J, by Householder QR of J itself, profile by profile ([R; J_profile] -> R) and
-// then over the scans in order. Singular values taken as square roots of the eigenvalues of
+// Square-root information. The accumulation keeps R, upper triangular with R^T R = J^T J,
+// by Householder QR of J itself, profile by profile ([R; J_profile] -> R) and then over the
+// scans in order; H = R^T R (per scan, from the same factor, with the robot's sums beside it:
+// covariance.cc). Singular values taken as square roots of the eigenvalues of
 // H cannot resolve below ~1e-8 of the largest (H's rounding floor is ~eps s_1^2), so an
 // exactly null direction landed on either side of svd_threshold depending on the machine's
 // floating point; QR is backward stable column by column, so the singular values of R N

@@ -237,14 +237,28 @@ namespace {
 // residuals; one c (FinalStageLoss) where sigma_v cannot be measured.
 // `slopes`: CalibrationProblem::Slopes at cp's values (the stage's problem uses them too).
 PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& options,
-                        const PlateSurface& surface, int threads, const CalibrationProblem& cp,
-                        const std::vector<double>& slopes,
+                        const PlateSurface& surface, int profile_stride, int threads,
+                        const CalibrationProblem& cp, const std::vector<double>& slopes,
                         const std::function<double()>& robust_sigma) {
   const DetectionNoise noise = MeasureDetectionNoise(obs, cp.values(), options.plate, threads);
   auto one_c = [&] { return FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm); };
   if (noise.triplets < kMinNoiseTriplets || !(noise.sigma_v > 0.0)) return one_c();
-  const std::vector<double> e = PlateResiduals(obs, cp.values(), options.plate, surface, threads);
-  const double tau = ResidualFloor(e, slopes, noise.sigma_v);
+  // tau from every k-th profile of the stage's, about kResidualFloorPoints points (a residual
+  // pass over all of them cost 0.2 s at full density for the 1e5 ResidualFloor keeps).
+  const size_t k_profiles =
+      static_cast<size_t>(profile_stride) *
+      std::max<size_t>(
+          1, obs.NumPoints() / static_cast<size_t>(profile_stride) / kResidualFloorPoints);
+  const std::vector<double> e =
+      PlateResiduals(obs, cp.values(), options.plate, surface, threads, k_profiles);
+  std::vector<double> e_slopes;  // the slopes of the same points, in the same order
+  e_slopes.reserve(e.size());
+  for (size_t j = 0; j < obs.profiles.size(); j += k_profiles) {
+    const ProfileObservation& po = obs.profiles[j];
+    e_slopes.insert(e_slopes.end(), slopes.begin() + po.begin, slopes.begin() + po.end);
+  }
+  CHECK_EQ(e_slopes.size(), e.size());
+  const double tau = ResidualFloor(e, e_slopes, noise.sigma_v);
   std::vector<double> magnitude;
   for (double s : slopes) {
     if (std::isfinite(s)) magnitude.push_back(std::abs(s));
@@ -279,7 +293,8 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     loss = PointLoss::Gated(dev_before.gate_mm);
   } else {
     auto robust_sigma = [&] {
-      return RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads));
+      return RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads,
+                                        ls.profile_stride));  // the stage's own points
     };
     if (!ls.is_final) {
       loss = ConfiguredLoss(options.lm, robust_sigma);
@@ -287,7 +302,8 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
                options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
                !obs.sensor_xz) {
       slopes = cp->Slopes(ls.surface, ls.profile_stride, &roots);
-      loss = PerPointHuber(obs, options, ls.surface, threads, *cp, slopes, robust_sigma);
+      loss = PerPointHuber(obs, options, ls.surface, ls.profile_stride, threads, *cp, slopes,
+                           robust_sigma);
     } else {
       loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
     }
@@ -398,7 +414,10 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
     }
     StageRecord stage = SolveStage(obs, held, context, threads, ls, static_cast<int>(s), stages,
                                    dev, &cp, &outcome);
-    dev = ExactDev(obs, cp.values(), options);
+    // Every point for the last two stages (the final one's gate, the result's DEV), the
+    // stage's own profiles before them (a record; 0.2 s a pass at full density).
+    const bool exact = s + 2 >= plan.size();
+    dev = ExactDev(obs, cp.values(), options, exact ? 1 : ls.profile_stride);
     stage.dev_mm = dev.dev_mm;
     outcome.stages.push_back(stage);
     if (!shift_search || ls.extrinsics_only || !outcome.usable || outcome.cancelled) continue;

@@ -31,7 +31,7 @@ double ResidualFloor(const std::vector<double>& all_e, const std::vector<double>
   // Every k-th point, at most kMaxPoints of them: a median of 1e5 points is good to ~0.4 %
   // (1.25 / sqrt(n)), far finer than the factor 3 the loss puts on tau; at full density
   // (4.2 M points) the bisection over all of them took ~3 s.
-  constexpr size_t kMaxPoints = 100000;
+  constexpr size_t kMaxPoints = kResidualFloorPoints;
   const size_t stride = std::max<size_t>(1, (all_e.size() + kMaxPoints - 1) / kMaxPoints);
   std::vector<double> e, slopes;
   for (size_t i = 0; i < all_e.size(); i += stride) {

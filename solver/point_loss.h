@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <functional>
 
 #include "solver/calibration_options.h"
@@ -133,6 +134,9 @@ inline PointLoss FinalStageLoss(const LmOptions& lm, const std::function<double(
       std::min(cap_mm, std::max(lm.huber_min_scale_mm, lm.huber_auto_factor * robust_sigma())), 0.0,
       0.0, cap_mm);
 }
+
+// ResidualFloor works on at most this many points (below).
+constexpr size_t kResidualFloorPoints = 100000;
 
 // tau of the header's per-point scale: the tau >= 0 at which the residuals e_i, divided by
 // sigma_i = sqrt(sigma_v^2 s_i^2 + tau^2), have the median |.| of a unit Gaussian (0.6745),
