@@ -19,7 +19,8 @@
 //
 // Warm start: Newton may start at a row `start` other than v0 (the root found at the last
 // parameters, solver/profile_cost.h: one step instead of two or three near the optimum); the
-// reach is still measured from the detection v0, so a warm start finds what a cold one would.
+// reach is still measured from the detection v0, so a warm start is held to the same window
+// as a cold one (the caller starts again from v0 when a warm start finds no root).
 //
 // Used by the detection residual (solver/profile_cost.h), in double only: its derivative with
 // respect to the parameters is the implicit one, dv^/dp = -(de/dp) / e' at v^.

@@ -1,7 +1,5 @@
 #include "solver/kernel_timing.h"
 
-#include <glog/logging.h>
-
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -16,6 +14,7 @@ KernelTiming MeasureKernel(const Observations& obs, const ParamVector& values,
                            const CalibrationOptions& options, int threads) {
   using Clock = std::chrono::steady_clock;
   KernelTiming t;
+  if (options.lm.blend_schedule_mm.empty()) return t;  // no final surface (refused options)
   t.points = obs.NumPoints();
   t.threads = ResolveThreads(threads);
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
@@ -62,7 +61,8 @@ KernelTiming MeasureKernel(const Observations& obs, const ParamVector& values,
         j1.resize(n * kPoseSize);
         j2.resize(n * kPoseSize);
         double* jac[3] = {j0.data(), j1.data(), j2.data()};
-        CHECK(cost->Evaluate(parameters, r.data(), jacobian ? jac : nullptr));
+        // Timing only: a block that fails to evaluate (non-finite) still took its time.
+        static_cast<void>(cost->Evaluate(parameters, r.data(), jacobian ? jac : nullptr));
       }
     });
     return std::chrono::duration<double>(Clock::now() - t0).count();

@@ -28,6 +28,7 @@ struct KernelTiming {
   double compressed_s = 0.0;  // of the compressed Jacobian pass
 };
 
+// Zero points (nothing timed) when the options have no blend schedule.
 KernelTiming MeasureKernel(const Observations& obs, const ParamVector& values,
                            const CalibrationOptions& options, int threads);
 

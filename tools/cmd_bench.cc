@@ -75,6 +75,7 @@ int RunSingle(const ScanSet& scans, const CalibrationOptions& options, double re
   std::printf("between stages    %.2f s (gauge and pitch-shift searches, start attempts)\n",
               r.seconds_solve - stages_s);
   std::printf("uncertainty       %.2f s\n", r.seconds_uncertainty);
+  if (r.refused) return 1;  // nothing calibrated: no floor to set beside it
   const Observations obs = BuildObservations(scans, options.clip, options.reduction);
   const KernelTiming k = MeasureKernel(obs, r.values, options, options.lm.threads);
   const double ns = 1e9 * k.threads / static_cast<double>(std::max<size_t>(1, k.points));
