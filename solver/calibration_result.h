@@ -32,6 +32,7 @@ struct IterationRecord {
   double blur_mm = 0.0;   // coarse stage: blur half-width
   double cost = 0.0;      // Ceres' robust cost
   double dev_mm = 0.0;    // exact, gated, over the stage's points (NaN if not computed)
+  int dev_thin = 1;       // dev_mm over every dev_thin-th of them (kLogDevPoints at most)
   double seconds = 0.0;   // since the start of the calibration
   long evaluations = 0;   // Powell: merit evaluations so far (LM: 0)
 };

@@ -66,6 +66,7 @@ class ProgressCallback : public ceres::IterationCallback {
       const size_t points = obs.NumPoints() / static_cast<size_t>(plan_.profile_stride);
       const int thin = static_cast<int>(std::max<size_t>(1, points / kLogDevPoints));
       r.dev_mm = ExactDev(obs, problem_->values(), options_, plan_.profile_stride * thin).dev_mm;
+      r.dev_thin = thin;
     }
     r.seconds = context_.Seconds();
     outcome_->history.push_back(r);

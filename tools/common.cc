@@ -87,8 +87,14 @@ void PrintProgress(const IterationRecord& r) {
   } else {
     std::snprintf(surface, sizeof(surface), "blend %.3f mm", r.blend_mm);
   }
-  char dev[32] = "-";
-  if (std::isfinite(r.dev_mm)) std::snprintf(dev, sizeof(dev), "%.5f mm", r.dev_mm);
+  char dev[48] = "-";
+  if (std::isfinite(r.dev_mm)) {
+    if (r.dev_thin > 1) {  // over a share of the stage's points (solver/calibration_result.h)
+      std::snprintf(dev, sizeof(dev), "%.5f mm (1/%d of the points)", r.dev_mm, r.dev_thin);
+    } else {
+      std::snprintf(dev, sizeof(dev), "%.5f mm", r.dev_mm);
+    }
+  }
   std::fprintf(stderr, "stage %d/%d  %s  iter %3d  cost %.6e  DEV %s  %.1f s\n", r.stage + 1,
                r.stages, surface, r.iteration, r.cost, dev, r.seconds);
 }
