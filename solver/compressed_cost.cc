@@ -12,11 +12,11 @@ namespace lpcal {
 namespace {
 
 // Per-thread work space (Ceres evaluates blocks on its own threads, one block per thread at
-// a time): the inner residuals and Jacobians, A and its column norms.
+// a time): the inner residuals and Jacobians, A, its column norms and its factor F.
 struct Workspace {
   std::vector<double> r;
   std::vector<std::vector<double>> j;
-  Eigen::MatrixXd a;
+  Eigen::MatrixXd a, f;
   Eigen::VectorXd scale;
 };
 
@@ -92,11 +92,12 @@ bool CompressedCost::Evaluate(double const* const* parameters, double* residuals
     w.scale[c] = norm > 0.0 ? norm : 1.0;
     w.a.col(c) /= w.scale[c];
   }
-  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(rows, rows);  // fewer points than rows: zeros
+  Eigen::MatrixXd& f = w.f;
+  f.setZero(rows, rows);  // fewer points than rows: zero rows below
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(w.a);
   const int k = std::min(n, rows);
   f.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
-  f = f * w.scale.asDiagonal();
+  f *= w.scale.asDiagonal();
   if (!f.allFinite()) return false;
   for (int i = 0; i < rows; ++i) residuals[i] = f(i, m_);
   col = 0;

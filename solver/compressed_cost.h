@@ -25,7 +25,8 @@
 // tolerance — near the optimum J^T r is ~1e-4 of |J| |r| and a factor of the Gram matrix
 // resolves it no better than eps |G|; QR of A keeps it to eps |J| |r| and gave the same 16
 // iterations, the same DEV to 1e-15 mm (docs/benchmarks.md). It is also the faster here:
-// Eigen's QR of a 650 x 19 block takes about a quarter of the time of its product A^T A.
+// Eigen's QR of a 650 x 28 block took about a quarter of the time of its product A^T A
+// (107 against 398 us, SSE2 build, a microbenchmark on this machine).
 // An exactly null direction of J stays at QR's floor in F too, but the covariance keeps its
 // own QR of every point's row (solver/covariance.h).
 //

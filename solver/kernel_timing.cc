@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "solver/compressed_cost.h"
+#include "solver/lm_calibration.h"
 #include "solver/profile_cost.h"
 
 namespace lpcal {
@@ -26,14 +27,7 @@ KernelTiming MeasureKernel(const Observations& obs, const ParamVector& values,
   std::vector<double> scales(obs.NumPoints(), std::nan(""));
   std::vector<std::unique_ptr<ProfileCost>> costs(obs.profiles.size());
   std::vector<std::unique_ptr<CompressedCost>> compressed(obs.profiles.size());
-  std::vector<std::vector<int>> held(3);  // the fixed parameters' columns
-  const int offsets[3] = {kIntrinsicOffset, kHandEyeOffset, kPlateOffset};
-  const int sizes[3] = {kNumIntrinsics, kPoseSize, kPoseSize};
-  for (int b = 0; b < 3; ++b) {
-    for (int c = 0; c < sizes[b]; ++c) {
-      if (!options.optimize[offsets[b] + c]) held[b].push_back(c);
-    }
-  }
+  const std::vector<std::vector<int>> held = HeldColumns(options.optimize);  // the final stage's
   ParallelFor(obs.profiles.size(), t.threads, [&](size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
       const ProfileObservation& p = obs.profiles[k];

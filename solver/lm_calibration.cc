@@ -90,6 +90,21 @@ class ProgressCallback : public ceres::IterationCallback {
 
 }  // namespace
 
+std::vector<std::vector<int>> HeldColumns(const ParamFlags& optimize, bool extrinsics_only,
+                                          bool hold_hand_eye_rotation) {
+  constexpr int kOffsets[3] = {kIntrinsicOffset, kHandEyeOffset, kPlateOffset};
+  constexpr int kSizes[3] = {kNumIntrinsics, kPoseSize, kPoseSize};
+  std::vector<std::vector<int>> held(3);
+  for (int b = 0; b < 3; ++b) {
+    for (int i = 0; i < kSizes[b]; ++i) {
+      const bool hold = (extrinsics_only && kOffsets[b] == kIntrinsicOffset) ||
+                        (hold_hand_eye_rotation && kOffsets[b] == kHandEyeOffset && i >= 3);
+      if (hold || !optimize[kOffsets[b] + i]) held[b].push_back(i);
+    }
+  }
+  return held;
+}
+
 CalibrationProblem::CalibrationProblem(const Observations& obs, const CalibrationOptions& options)
     : obs_(obs), options_(options), values_(options.values) {}
 
@@ -144,15 +159,8 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
   const Block blocks[3] = {Block{intrinsics(), kIntrinsicOffset, kNumIntrinsics},
                            Block{hand_eye(), kHandEyeOffset, kPoseSize},
                            Block{plate(), kPlateOffset, kPoseSize}};
-  std::vector<std::vector<int>> held(3);
-  for (int k = 0; k < 3; ++k) {
-    const Block& b = blocks[k];
-    for (int i = 0; i < b.size; ++i) {
-      const bool hold = (extrinsics_only && b.offset == kIntrinsicOffset) ||
-                        (hold_hand_eye_rotation && b.offset == kHandEyeOffset && i >= 3);
-      if (hold || !options_.optimize[b.offset + i]) held[k].push_back(i);
-    }
-  }
+  const std::vector<std::vector<int>> held =
+      HeldColumns(options_.optimize, extrinsics_only, hold_hand_eye_rotation);
   for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
     const ProfileObservation& p = obs_.profiles[k];
     ProfileCost* profile = ProfileCost::Of(obs_, p, options_.plate, surface, loss,

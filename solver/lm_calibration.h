@@ -42,6 +42,12 @@
 
 namespace lpcal {
 
+// Per parameter block (intrinsics, flange_from_sensor, base_from_plate) the indices held
+// fixed: not `optimize`d, or held by the stage (its intrinsics, or the hand-eye rotation).
+// A SubsetManifold's fixed indices; every index: a constant block.
+std::vector<std::vector<int>> HeldColumns(const ParamFlags& optimize, bool extrinsics_only = false,
+                                          bool hold_hand_eye_rotation = false);
+
 // The Ceres problem over one set of observations. Owns the parameter storage, laid out in
 // three blocks (intrinsics, flange_from_sensor, base_from_plate) of the ParamVector.
 class CalibrationProblem {

@@ -105,8 +105,8 @@ TEST(CalibrateTest, DetectionFormHasNoErrorsInVariablesBias) {
 // stage and the same estimate. Against the full problem (compress_jacobian false, Ceres' own
 // 18-column Jacobian of every point) on the paper preset at 20 profiles per scan: each
 // parameter within 1e-3 of its std (measured at full density: 8e-6 std at most; the two
-// differ only by the rounding of J^T J and J^T r, ~1e-12 relative, amplified by the
-// conditioning of f, L, alpha), the std within 1e-6 relative (the covariance pass does not
+// differ only by the rounding of J^T J and J^T r, amplified by the conditioning of f, L,
+// alpha), the std within 1e-6 relative (the covariance pass does not
 // use Ceres' blocks), the iterations per stage equal (a different step would show as more).
 TEST(CalibrateTest, CompressedBlocksTakeTheFullProblemsSteps) {
   SimulationOptions so = SmallSimulation("paper", 20);
