@@ -170,6 +170,40 @@ class Section {
   std::set<std::string> taken_;
 };
 
+// uncertainty.arm (docs/formats.md): the arm's DH table, its errors and the inverse's branch.
+void ParseArm(const Reader& r, const ojson& j, const std::string& place, UncertaintyOptions* u) {
+  Section s(r, j, place);
+  if (const ojson* dh = s.Child("dh")) {
+    const std::string at = s.Place("dh");
+    r.ExpectArray(*dh, at);
+    if (dh->size() != 6)
+      r.Fail(at, "must hold 6 rows [a_mm, alpha_deg, d_mm, offset_deg], one per joint");
+    for (size_t i = 0; i < 6; ++i) {
+      const std::string row = at + "[" + std::to_string(i) + "]";
+      const ojson& jr = (*dh)[i];
+      r.ExpectArray(jr, row);
+      if (jr.size() != 4) r.Fail(row, "must be [a_mm, alpha_deg, d_mm, offset_deg]");
+      DhJoint& joint = u->arm[i];
+      joint.a_mm = r.Number(jr[0], row + "[0]");
+      joint.alpha_deg = r.Number(jr[1], row + "[1]");
+      joint.d_mm = r.Number(jr[2], row + "[2]");
+      joint.offset_deg = r.Number(jr[3], row + "[3]");
+    }
+  }
+  s.ReadNumber("u_joint_offset_deg", &u->arm_errors.joint_offset_deg);
+  s.ReadNumber("u_link_mm", &u->arm_errors.link_mm);
+  s.ReadNumber("u_twist_deg", &u->arm_errors.twist_deg);
+  s.ReadNumber("u_joint_noise_deg", &u->arm_errors.joint_noise_deg);
+  std::vector<double> branch;
+  s.ReadList("branch_deg", &branch);
+  if (!branch.empty()) {
+    if (branch.size() != u->arm_branch.size())
+      r.Fail(s.Place("branch_deg"), "must hold 5 angles (joints 2 to 6 of the first pose's seed)");
+    std::copy(branch.begin(), branch.end(), u->arm_branch.begin());
+  }
+  s.Finish();
+}
+
 void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
   if (j.contains("plate")) {
     Section s(r, j["plate"], "plate");
@@ -267,6 +301,15 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadNumber("u_robot_mm", &u.u_robot_mm);
     s.ReadNumber("u_robot_deg", &u.u_robot_deg);
     s.ReadNumber("u_jitter_mm", &u.u_jitter_mm);
+    s.ReadEnum("robot_model", &u.robot_model);
+    if (const ojson* aj = s.Child("arm")) ParseArm(r, *aj, s.Place("arm"), &u);
+    if (u.robot_model == RobotErrorModel::kArm) {  // the arm's error replaces the rigid default
+      for (const auto& [key, value] :
+           {std::pair{"u_robot_mm", &u.u_robot_mm}, std::pair{"u_robot_deg", &u.u_robot_deg},
+            std::pair{"u_jitter_mm", &u.u_jitter_mm}}) {
+        if (!j["uncertainty"].contains(key)) *value = 0.0;
+      }
+    }
     s.ReadNumber("u_plate_pitch_mm", &u.u_plate_pitch_mm);
     s.ReadNumber("u_plate_depth_mm", &u.u_plate_depth_mm);
     s.ReadNumber("svd_threshold", &u.svd_threshold);
@@ -460,6 +503,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                       {"u_robot_mm", u.u_robot_mm},
                       {"u_robot_deg", u.u_robot_deg},
                       {"u_jitter_mm", u.u_jitter_mm},
+                      {"robot_model", ToString(u.robot_model)},
                       {"u_plate_pitch_mm", u.u_plate_pitch_mm},
                       {"u_plate_depth_mm", u.u_plate_depth_mm},
                       {"svd_threshold", u.svd_threshold},
@@ -467,6 +511,16 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                       {"correlation_threshold", u.correlation_threshold},
                       {"u_u_px", u.u_u_px},
                       {"u_v_px", u.u_v_px}};
+  ojson dh = ojson::array();
+  for (const DhJoint& joint : u.arm) {
+    dh.push_back({joint.a_mm, joint.alpha_deg, joint.d_mm, joint.offset_deg});
+  }
+  j["uncertainty"]["arm"] = {{"dh", dh},
+                             {"u_joint_offset_deg", u.arm_errors.joint_offset_deg},
+                             {"u_link_mm", u.arm_errors.link_mm},
+                             {"u_twist_deg", u.arm_errors.twist_deg},
+                             {"u_joint_noise_deg", u.arm_errors.joint_noise_deg},
+                             {"branch_deg", u.arm_branch}};
   return j;
 }
 

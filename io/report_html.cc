@@ -74,7 +74,18 @@ void Summary(std::ostringstream& h, const ResultRecord& r, const ReportData& d) 
 void Parameters(std::ostringstream& h, const ResultRecord& r, const ParamVector* truth) {
   const ResultRecord::Uncertainty* u = r.uncertainty.computed ? &r.uncertainty : nullptr;
   h << "<section id=\"parameters\"><h2>Parameters</h2>";
-  if (u) {
+  if (u && u->robot_model == RobotErrorModel::kArm) {
+    const ArmErrors& a = r.configuration.uncertainty.arm_errors;
+    h << "<p>std: the " << ToString(u->std_is)
+      << " estimate (robot: a 6-axis arm's kinematic errors counted, shared by every scan: "
+         "joint zeros "
+      << Num(a.joint_offset_deg) << "&deg;, link lengths " << Num(a.link_mm) << " mm, twists "
+      << Num(a.twist_deg) << "&deg;, joint noise " << Num(a.joint_noise_deg)
+      << "&deg; per pose; and rigid per scan " << Num(u->u_robot_mm) << " mm, "
+      << Num(u->u_robot_deg) << "&deg;, jitter " << Num(u->u_jitter_mm)
+      << " mm; the std of the true geometry. Independent: every point an independent "
+         "measurement).</p>";
+  } else if (u) {
     h << "<p>std: the " << ToString(u->std_is)
       << " estimate (robot: the robot's stated accuracy u_robot " << Num(u->u_robot_mm) << " mm, "
       << Num(u->u_robot_deg) << "&deg; per scan, jitter " << Num(u->u_jitter_mm)
@@ -549,8 +560,10 @@ void Gum(std::ostringstream& h, const ResultRecord& r) {
                                       std::to_string(g.u_v_points) + " second differences)"
                                 : " (the detection part of the residuals)")
             : " (set)")
-    << "; robot " << Num(g.u_robot_mm) << " mm, " << Num(g.u_robot_deg) << "&deg;, jitter "
-    << Num(g.u_jitter_mm) << " mm; transformation from the " << ToString(g.covariance_estimate)
+    << (g.robot_arm ? "; robot: the arm model's error at the reference pose, and rigid "
+                    : "; robot ")
+    << Num(g.u_robot_mm) << " mm, " << Num(g.u_robot_deg) << "&deg;, jitter " << Num(g.u_jitter_mm)
+    << " mm; transformation from the " << ToString(g.covariance_estimate)
     << " covariance. Standard uncertainties in mm (the paper's Table 4).</p>";
   h << "<table><tr><th>contribution</th><th>X_R</th><th>Y_R</th><th>Z_R</th><th>Euclidean</th></"
        "tr>";

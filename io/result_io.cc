@@ -91,6 +91,15 @@ ojson UncertaintyJson(const CalibrationResult& r, const UncertaintyOptions& o) {
     std_rob[ParamName(c.params[a])] = NumberOrNull(c.StdAt(c.robot, a));
   }
   j["std_is"] = ToString(c.estimate);
+  // How the robot estimate takes the robot's error (solver/covariance.h); "arm": the arm's
+  // stated errors beside it (its DH table is in the configuration).
+  j["robot_model"] = ToString(o.robot_model);
+  if (o.robot_model == RobotErrorModel::kArm) {
+    j["u_joint_offset_deg"] = o.arm_errors.joint_offset_deg;
+    j["u_link_mm"] = o.arm_errors.link_mm;
+    j["u_twist_deg"] = o.arm_errors.twist_deg;
+    j["u_joint_noise_deg"] = o.arm_errors.joint_noise_deg;
+  }
   j["u_robot_mm"] = o.u_robot_mm;
   j["u_robot_deg"] = o.u_robot_deg;
   j["u_jitter_mm"] = o.u_jitter_mm;
@@ -173,6 +182,7 @@ ojson GumJson(const GumBudget& g) {
   j["u_robot_mm"] = g.u_robot_mm;
   j["u_robot_deg"] = g.u_robot_deg;
   j["u_jitter_mm"] = g.u_jitter_mm;
+  if (g.robot_arm) j["robot_model"] = "arm";  // the robot line holds the arm's error too
   j["covariance_estimate"] = ToString(g.covariance_estimate);
   ojson sens = ojson::object();
   for (int i = 0; i < kNumParams; ++i) {
@@ -470,6 +480,7 @@ void ReadUncertainty(const RecordReader& r, const ojson& u, ResultRecord::Uncert
   out->computed = r.BoolAt(u, "computed", place, false);
   if (!out->computed) return;
   out->std_is = r.ChoiceAt(u, "std_is", place, CovarianceType::kRobot);
+  out->robot_model = r.ChoiceAt(u, "robot_model", place, RobotErrorModel::kRigidPerScan);
   out->u_robot_mm = r.NumberAt(u, "u_robot_mm", place);
   out->u_robot_deg = r.NumberAt(u, "u_robot_deg", place);
   out->u_jitter_mm = r.NumberAt(u, "u_jitter_mm", place);
@@ -564,6 +575,8 @@ void ReadGum(const RecordReader& r, const ojson& g, GumBudget* out) {
   out->u_robot_mm = r.NumberAt(g, "u_robot_mm", place);
   out->u_robot_deg = r.NumberAt(g, "u_robot_deg", place);
   out->u_jitter_mm = r.NumberAt(g, "u_jitter_mm", place);
+  out->robot_arm =
+      r.ChoiceAt(g, "robot_model", place, RobotErrorModel::kRigidPerScan) == RobotErrorModel::kArm;
   out->covariance_estimate = r.ChoiceAt(g, "covariance_estimate", place, CovarianceType::kRobot);
   auto three = [&](const ojson& v, const std::string& at, std::array<double, 3>* x) {
     if (!v.is_array() || v.size() != 3) r.Fail(at, "must hold 3 numbers (X_R, Y_R, Z_R)");

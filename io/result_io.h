@@ -84,6 +84,8 @@ struct ResultRecord {
   struct Uncertainty {
     bool computed = false;
     CovarianceType std_is = CovarianceType::kRobot;
+    // Absent in files of older versions: the rigid per-scan model, the only one then.
+    RobotErrorModel robot_model = RobotErrorModel::kRigidPerScan;
     double u_robot_mm = 0.0, u_robot_deg = 0.0, u_jitter_mm = 0.0;
     double detection_std_px = std::nan("");      // the result's sigma_v (absent: NaN)
     std::vector<int> params;                     // the free parameters, in the matrices' order

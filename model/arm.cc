@@ -110,4 +110,70 @@ Arm PerturbedArm(const Arm& nominal, const ArmErrors& errors, std::mt19937_64& r
   return arm;
 }
 
+bool JointsAlongPoses(const Arm& arm, const std::vector<Rigid3<double>>& poses,
+                      const ArmBranch& branch, std::vector<JointAngles>* q, size_t* failed) {
+  q->clear();
+  if (poses.empty()) return true;
+  JointAngles at = {std::atan2(poses[0].t[1], poses[0].t[0]) / kDeg,
+                    branch[0],
+                    branch[1],
+                    branch[2],
+                    branch[3],
+                    branch[4]};
+  for (size_t i = 0; i < poses.size(); ++i) {
+    if (!InverseKinematics(arm, poses[i], &at)) {
+      *failed = i;
+      return false;
+    }
+    WrapJointAngles(&at);
+    q->push_back(at);
+  }
+  return true;
+}
+
+std::array<double, kArmErrorParams> ArmErrorStd(const ArmErrors& errors) {
+  std::array<double, kArmErrorParams> u{};
+  for (int i = 0; i < 6; ++i) {
+    u[4 * i] = errors.joint_offset_deg;
+    u[4 * i + 1] = errors.link_mm;
+    u[4 * i + 2] = errors.link_mm;
+    u[4 * i + 3] = errors.twist_deg;
+    u[kArmCellErrors + i] = errors.joint_noise_deg;
+  }
+  return u;
+}
+
+void FlangeErrorJacobian(const Arm& arm, const JointAngles& q, const double origin_in_flange[3],
+                         double jacobian[6 * kArmErrorParams]) {
+  constexpr double kStep = 1e-3;  // deg or mm (the header)
+  const Rigid3<double> nominal = ForwardKinematics(arm, q);
+  for (int k = 0; k < kArmErrorParams; ++k) {
+    Rigid3<double> moved[2];
+    for (int side = 0; side < 2; ++side) {
+      const double h = side == 0 ? kStep : -kStep;
+      Arm a = arm;
+      JointAngles at = q;
+      if (k < kArmCellErrors) {
+        DhJoint& j = a[k / 4];
+        double* field[4] = {&j.offset_deg, &j.a_mm, &j.d_mm, &j.alpha_deg};
+        *field[k % 4] += h;
+      } else {
+        at[k - kArmCellErrors] += h;
+      }
+      moved[side] = ForwardKinematics(a, at);
+    }
+    double o[2][3];
+    Apply(moved[0], origin_in_flange, o[0]);
+    Apply(moved[1], origin_in_flange, o[1]);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Ru(moved[0].R),
+        Rd(moved[1].R), R0(nominal.R);
+    // d(R_moved R^T)/dh at h = 0 is the skew matrix of d(omega)/dh.
+    const Eigen::Matrix3d dW = (Ru - Rd) * R0.transpose() / (2.0 * kStep);
+    const double d[6] = {(o[0][0] - o[1][0]) / (2.0 * kStep), (o[0][1] - o[1][1]) / (2.0 * kStep),
+                         (o[0][2] - o[1][2]) / (2.0 * kStep), 0.5 * (dW(2, 1) - dW(1, 2)),
+                         0.5 * (dW(0, 2) - dW(2, 0)),         0.5 * (dW(1, 0) - dW(0, 1))};
+    for (int row = 0; row < 6; ++row) jacobian[row * kArmErrorParams + k] = d[row];
+  }
+}
+
 }  // namespace lpcal

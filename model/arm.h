@@ -21,6 +21,7 @@
 
 #include <array>
 #include <random>
+#include <vector>
 
 #include "model/pose.h"
 
@@ -58,6 +59,35 @@ struct ArmErrors {
 
 // The nominal arm with the per-cell errors drawn from `rng`.
 Arm PerturbedArm(const Arm& nominal, const ArmErrors& errors, std::mt19937_64& rng);
+
+// The inverse's branch along a scan: joints 2-6 of the first pose's seed (deg), joint 1 pointing
+// at the flange (atan2(y, x)); each later pose's seed is the solution before it (the joints
+// move continuously along a scan). The default: the generic arm's elbow up, wrist bent.
+using ArmBranch = std::array<double, 5>;
+constexpr ArmBranch kGenericArmBranch = {-40.0, 40.0, 0.0, 60.0, 0.0};
+
+// The joint angles of each pose in order (the simulator's controller and the covariance's arm
+// model, solver/covariance.h, alike); false at the first pose it cannot reach (`*failed` its
+// index; `q` then holds the poses before it).
+bool JointsAlongPoses(const Arm& arm, const std::vector<Rigid3<double>>& poses,
+                      const ArmBranch& branch, std::vector<JointAngles>* q, size_t* failed);
+
+// The arm's error parameters, in this order: per joint i = 1..6 its zero offset (deg), a_i (mm),
+// d_i (mm) and alpha_i (deg) (the cell's, 24), then the six joint angles (deg, the noise of
+// one pose).
+constexpr int kArmCellErrors = 24;
+constexpr int kArmErrorParams = kArmCellErrors + 6;
+// Their standard deviations from `errors` (ArmErrors' meaning).
+std::array<double, kArmErrorParams> ArmErrorStd(const ArmErrors& errors);
+
+// How the flange's pose at joints q moves when an error parameter moves from `arm`'s value, as
+// the rigid error the covariance takes (solver/covariance.h): rows 0-2 the displacement of the
+// point `origin_in_flange` (mm, base axes; the sensor's origin), rows 3-5 the rotation vector
+// of R_moved R^T (rad, base axes); column k per unit of error parameter k (row-major 6 x 30).
+// Central differences of ForwardKinematics with 1e-3 steps: FK is a product of sines and
+// cosines, so the truncation error is ~1e-7 relative (the step squared over 6).
+void FlangeErrorJacobian(const Arm& arm, const JointAngles& q, const double origin_in_flange[3],
+                         double jacobian[6 * kArmErrorParams]);
 
 }  // namespace lpcal
 

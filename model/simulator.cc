@@ -469,17 +469,16 @@ SimulationOutput Simulate(const SimulationOptions& o) {
     std::mt19937_64 joint_rng(o.seed ^ 0x9e3779b97f4a7c15ULL);  // apart from the noise's
     std::normal_distribution<double> normal(0.0, 1.0);
     for (int s = 0; s < n_scans; ++s) {
-      const Rigid3<double>& first = recorded[s][0];
-      // The elbow-up branch with the wrist bent (model/arm.h), then each profile's solution
-      // from the one before (the joints move continuously along the scan).
-      JointAngles q = {std::atan2(first.t[1], first.t[0]) / kDegToRad, -40.0, 40.0, 0.0, 60.0, 0.0};
+      // The elbow-up branch with the wrist bent (model/arm.h), each profile's solution from the
+      // one before.
+      std::vector<JointAngles> joints;
+      size_t failed = 0;
+      if (!JointsAlongPoses(nominal, recorded[s], kGenericArmBranch, &joints, &failed)) {
+        throw std::invalid_argument("the arm cannot reach scan " + std::to_string(s) +
+                                    ", profile " + std::to_string(failed));
+      }
       for (size_t i = 0; i < recorded[s].size(); ++i) {
-        if (!InverseKinematics(nominal, recorded[s][i], &q)) {
-          throw std::invalid_argument("the arm cannot reach scan " + std::to_string(s) +
-                                      ", profile " + std::to_string(i));
-        }
-        WrapJointAngles(&q);
-        JointAngles moved = q;
+        JointAngles moved = joints[i];
         for (double& a : moved) a += o.arm_errors.joint_noise_deg * normal(joint_rng);
         out.true_poses[s][i] = ForwardKinematics(actual, moved);
       }

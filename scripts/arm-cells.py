@@ -15,8 +15,11 @@ jitter 0.02 mm) against both references, with the independent estimate's std (no
 term) against the apparent cell, and with the std of a calibration that states the arm's
 repeatability instead (u_robot_mm = u_robot_deg = 0, u_jitter_mm = 0.01: the joint noise's
 RMS motion of the sensor's origin per axis, 0.008-0.012 mm on the paper's plan) against the
-apparent cell. A cell's files already in out/arm-cells are reused.
-Usage: scripts/arm-cells.py [cells] [profiles]   (default 20 cells, 53 profiles: ~15 min)
+apparent cell; and with the std of a calibration that states the arm itself
+(uncertainty.robot_model "arm": the generic arm's DH table and the simulated errors' std,
+the rigid terms 0; solver/covariance.h) against the true geometry. A cell's files already
+in out/arm-cells are reused.
+Usage: scripts/arm-cells.py [cells] [profiles]   (default 20 cells, 53 profiles: ~20 min)
 """
 import json
 import math
@@ -44,6 +47,13 @@ def calibrate(d, config="config.json", result="result.json"):
     return json.load(open(d + "/" + result))
 
 
+def arm_config(d):
+    c = json.load(open(d + "/config.json"))
+    c.setdefault("uncertainty", {}).update(
+        {"robot_model": "arm", "u_robot_mm": 0.0, "u_robot_deg": 0.0, "u_jitter_mm": 0.0})
+    json.dump(c, open(d + "/config-arm.json", "w"), indent=1)
+
+
 def repeatability_config(d):
     c = json.load(open(d + "/config.json"))
     c.setdefault("uncertainty", {}).update(
@@ -52,7 +62,7 @@ def repeatability_config(d):
 
 
 ratios = {"truth": {}, "apparent": {}, "apparent, independent std": {},
-          "apparent, repeatability stated": {}}
+          "apparent, repeatability stated": {}, "truth, arm stated": {}}
 converged = 0
 for k in range(1, cells + 1):
     d = "%s/p%s/cell%d" % (out, profiles, k)
@@ -67,6 +77,8 @@ for k in range(1, cells + 1):
     ap = calibrate(a)
     repeatability_config(d)
     rep = calibrate(d, "config-repeatability.json", "result-repeatability.json")
+    arm_config(d)
+    arm = calibrate(d, "config-arm.json", "result-arm.json")
     truth = json.load(open(d + "/truth.json"))["parameters"]
     converged += r["status"]["converged"]
     for name, p in r["parameters"].items():
@@ -80,13 +92,17 @@ for k in range(1, cells + 1):
         ratios["apparent, independent std"].setdefault(name, []).append(z)
         z = (p["value"] - ap["parameters"][name]["value"]) / rep["parameters"][name]["std"]
         ratios["apparent, repeatability stated"].setdefault(name, []).append(z)
+        pa = arm["parameters"][name]
+        z = (pa["value"] - truth[name]["value"]) / pa["std"]
+        ratios["truth, arm stated"].setdefault(name, []).append(z)
     print("cell %d: converged %s, DEV %.4f mm (apparent fit %.4f mm)" %
           (k, r["status"]["converged"], r["dev_mm"], ap["dev_mm"]), flush=True)
 
 print("\n%d cells, %d converged; RMS of error/std (1: the std is right)" % (cells, converged))
-print("%-7s %9s %9s %13s %14s" % ("param", "truth", "apparent", "apparent/ind",
-                                  "apparent/rep"))
+print("%-7s %9s %9s %13s %14s %10s" % ("param", "truth", "apparent", "apparent/ind",
+                                       "apparent/rep", "truth/arm"))
 for name in ratios["truth"]:
     rms = [math.sqrt(sum(z * z for z in ratios[ref][name]) / len(ratios[ref][name]))
            for ref in ratios]
-    print("%-7s %9.2f %9.2f %13.2f %14.2f" % (name, rms[0], rms[1], rms[2], rms[3]))
+    print("%-7s %9.2f %9.2f %13.2f %14.2f %10.2f" % (name, rms[0], rms[1], rms[2], rms[3],
+                                                  rms[4]))

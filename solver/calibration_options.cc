@@ -24,6 +24,24 @@ std::string UncertaintyOptions::Check() const {
     err << "uncertainty: 0 < svd_threshold < weak_threshold < 1 is needed; ";
   if (!(correlation_threshold > 0.0 && correlation_threshold < 1.0))
     err << "uncertainty.correlation_threshold must lie in (0, 1); ";
+  if (!(arm_errors.joint_offset_deg >= 0.0) || !(arm_errors.link_mm >= 0.0) ||
+      !(arm_errors.twist_deg >= 0.0) || !(arm_errors.joint_noise_deg >= 0.0) ||
+      !std::isfinite(arm_errors.joint_offset_deg + arm_errors.link_mm + arm_errors.twist_deg +
+                     arm_errors.joint_noise_deg))
+    err << "uncertainty.arm: u_joint_offset_deg, u_link_mm, u_twist_deg and u_joint_noise_deg "
+           "must be finite and >= 0; ";
+  for (const DhJoint& j : arm) {
+    if (!std::isfinite(j.a_mm + j.alpha_deg + j.d_mm + j.offset_deg)) {
+      err << "uncertainty.arm.dh: every number must be finite; ";
+      break;
+    }
+  }
+  for (double b : arm_branch) {
+    if (!std::isfinite(b)) {
+      err << "uncertainty.arm.branch_deg: every angle must be finite; ";
+      break;
+    }
+  }
   if (!std::isfinite(u_u_px) || !std::isfinite(u_v_px))
     err << "uncertainty: u_u_px and u_v_px must be finite; ";
   return err.str();

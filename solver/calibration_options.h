@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/arm.h"
 #include "model/parameters.h"
 #include "model/plate.h"
 #include "solver/powell.h"
@@ -200,6 +201,15 @@ struct UncertaintyOptions {
   double u_robot_mm = 0.1;
   double u_robot_deg = 0.01;
   double u_jitter_mm = 0.02;
+  // robot_model "arm": the robot's error through a 6-axis arm's kinematics instead
+  // (solver/covariance.h): the arm's nominal DH table (model/arm.h; default GenericArm()), the
+  // standard deviations of its errors (zero offsets, link lengths and twists once per cell,
+  // joint noise per pose) and the inverse kinematics' branch. With it, the rigid terms above
+  // default to 0 (io/config_io.cc): stated, they add to the arm's.
+  RobotErrorModel robot_model = RobotErrorModel::kRigidPerScan;
+  Arm arm = GenericArm();
+  ArmErrors arm_errors;
+  ArmBranch arm_branch = kGenericArmBranch;
   // The plate's manufacturing tolerances (standard uncertainties, type B; 0: exact): of the
   // groove pitch D (groove k at k D lies k u off) and of the grooves' depth (H and HC alike:
   // one cutter depth). Counted like a fixed parameter's stated u (solver/covariance.h).

@@ -66,6 +66,17 @@ void EvaluateProfile(const Observations& obs, const ProfileObservation& po,
   CHECK(cost->Evaluate(parameters, out->r.data(), jacobians));
 }
 
+// The map from a block's columns [J_q | L] (K - 1 = q + 3 of them) to eta = [g, L], g = -J_xyz
+// (X_BR, Y_BR, Z_BR at xyz among the q).
+Eigen::MatrixXd ProfileEta(int xyz, int q) {
+  Eigen::MatrixXd Keta = Eigen::MatrixXd::Zero(q + 3, 6);
+  for (int t = 0; t < 3; ++t) {
+    Keta(xyz + t, t) = -1.0;
+    Keta(q + t, 3 + t) = 1.0;
+  }
+  return Keta;
+}
+
 // One scan's share of the sums (deterministic: its profiles in order): what is kept per scan
 // (ScanInformation, the header) and what only adds up.
 struct ScanSums {
@@ -74,6 +85,7 @@ struct ScanSums {
   Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);  // sum over pulled points psi^2 a a^T
   Eigen::MatrixXd Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);  // sum a dr/dg
   size_t pulled = 0;
+  std::string unreachable;  // the arm model could not reach a profile's pose (its message)
   ScanSums() {
     info.H = info.Hs = info.Jit = Eigen::MatrixXd::Zero(P, P);
     info.C = Eigen::MatrixXd::Zero(P, 6);
@@ -110,7 +122,8 @@ std::vector<int> StructuralColumns(bool sensor_xz) {
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
                     const ParamVector& values, const PlateGeometry& plate,
                     const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
-                    const std::array<bool, kNumPlateTolerances>& tolerances, ScanSums* out) {
+                    const std::array<bool, kNumPlateTolerances>& tolerances,
+                    const UncertaintyOptions& options, ScanSums* out) {
   const double* intr = values.data() + kIntrinsicOffset;
   const double* he = values.data() + kHandEyeOffset;
   const double* pl = values.data() + kPlateOffset;
@@ -129,7 +142,29 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   Eigen::MatrixXd M, W, Rm = Eigen::MatrixXd::Zero(K, K), Rw = Eigen::MatrixXd::Zero(K - 1, K - 1);
   Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(q, q);
   const bool detection = form == ResidualForm::kDetection;
+  // The arm model (the header): each profile's joints, and the sums of C_j A_j.
+  const bool arm = options.robot_model == RobotErrorModel::kArm;
+  std::vector<JointAngles> joints;
+  const std::array<double, kArmErrorParams> arm_std = ArmErrorStd(options.arm_errors);
+  Eigen::MatrixXd arm_D, arm_noise;
+  if (arm) {
+    std::vector<Rigid3<double>> poses;
+    for (size_t k : profiles) poses.push_back(obs.profiles[k].base_from_flange);
+    size_t failed = 0;
+    if (!JointsAlongPoses(options.arm, poses, options.arm_branch, &joints, &failed)) {
+      out->unreachable =
+          "the arm model (uncertainty.arm) does not reach the recorded pose of scan " +
+          std::to_string(obs.profiles[profiles[failed]].scan) + ", profile " +
+          std::to_string(obs.profiles[profiles[failed]].profile) +
+          " from its branch (uncertainty.arm.dh, branch_deg)";
+      return;
+    }
+    arm_D = Eigen::MatrixXd::Zero(q, kArmCellErrors);
+    arm_noise = Eigen::MatrixXd::Zero(q, q);
+  }
+  size_t profile_in_scan = 0;
   for (size_t k : profiles) {
+    const size_t in_scan = profile_in_scan++;
     const ProfileObservation& po = obs.profiles[k];
     const int n = static_cast<int>(po.end - po.begin);
     EvaluateProfile(obs, po, plate, surface, form, parameters, true, &pe);
@@ -204,16 +239,33 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     Jit.noalias() += D * D.transpose();
     info.jitter4 += GtG.squaredNorm();
     info.g2 += GtG.trace();
+    if (arm) {  // C_j = J^T J_eta over the profile; eta_j = A_j (cell errors, joint noise)
+      const Eigen::MatrixXd Mp = Rp.transpose() * Rp;
+      const Eigen::MatrixXd Cj = Mp.topLeftCorner(q, K - 1) * ProfileEta(xyz, q);
+      const Eigen::MatrixXd Ej =
+          ProfileEta(xyz, q).transpose() * Mp.topLeftCorner(K - 1, K - 1) * ProfileEta(xyz, q);
+      Eigen::Matrix<double, 6, kArmErrorParams, Eigen::RowMajor> A;
+      FlangeErrorJacobian(options.arm, joints[in_scan], flange_from_sensor.t, A.data());
+      for (int e = 0; e < kArmErrorParams; ++e) A.col(e) *= arm_std[e];  // per unit std
+      arm_D.noalias() += Cj * A.leftCols(kArmCellErrors);
+      const Eigen::MatrixXd Cn = Cj * A.rightCols(kArmErrorParams - kArmCellErrors);
+      arm_noise.noalias() += Cn * Cn.transpose();
+      info.arm_trace += (Ej * A * A.transpose()).trace();
+    }
     AppendRows(Rp, &Rm);
     AppendRows(W.topRows(rows), &Rw);
   }
   // Back to the header's layout: eta = [g, L] with g = -J_xyz.
   const Eigen::MatrixXd MtM = Rm.transpose() * Rm;
   const Eigen::MatrixXd WtW = Rw.transpose() * Rw;
-  Eigen::MatrixXd Keta = Eigen::MatrixXd::Zero(K - 1, 6);  // [J_q | L] -> eta
-  for (int t = 0; t < 3; ++t) {
-    Keta(xyz + t, t) = -1.0;
-    Keta(q + t, 3 + t) = 1.0;
+  const Eigen::MatrixXd Keta = ProfileEta(xyz, q);
+  if (arm) {
+    info.arm_D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
+    info.arm_noise = Eigen::MatrixXd::Zero(P, P);
+    for (int t = 0; t < q; ++t) {
+      info.arm_D.row(cols[t]) = arm_D.row(t);
+      for (int u = 0; u < q; ++u) info.arm_noise(cols[t], cols[u]) = arm_noise(t, u);
+    }
   }
   const Eigen::MatrixXd Mj = MtM.topLeftCorner(K - 1, K - 1);
   for (int t = 0; t < q; ++t) {
@@ -248,7 +300,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
       n_scans, threads,
       [&](size_t begin, size_t end) {
         for (size_t s = begin; s < end; ++s) {
-          AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances,
+          AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances, options,
                          &per_scan[s]);
         }
       },
@@ -267,8 +319,19 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.O = Eigen::MatrixXd::Zero(P, P);
   sums.Jr = Eigen::VectorXd::Zero(P);
   if (tolerances[0] || tolerances[1]) sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
+  // The arm's cell errors are shared by every scan: their sum D = sum_j C_j A_j over all.
+  const bool arm = options.robot_model == RobotErrorModel::kArm;
+  Eigen::MatrixXd arm_D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
   for (ScanSums& scan : per_scan) {  // in scan order: the same sums on any thread count
+    if (!scan.unreachable.empty() && sums.arm_unreachable.empty()) {
+      sums.arm_unreachable = scan.unreachable;
+    }
     const ScanInformation& s = scan.info;
+    if (arm && s.arm_D.size() > 0) {
+      arm_D += s.arm_D;
+      sums.B += s.arm_noise;
+      sums.trace_robot += s.arm_trace;
+    }
     sums.H += s.H;
     AppendRows(scan.R, &sums.R);
     sums.Hs += s.Hs;
@@ -283,6 +346,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
     sums.pulled += scan.pulled;
     sums.scans.push_back(std::move(scan.info));
   }
+  if (arm) sums.B += arm_D * arm_D.transpose();  // the columns of A already per unit std
   sums.noise = MeasureDetectionNoise(obs, values, plate, threads);
   return sums;
 }
@@ -332,6 +396,10 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   const int p = static_cast<int>(c.params.size());
   c.points = sums.points;
   c.information = sums.H;
+  if (!sums.arm_unreachable.empty()) {
+    c.warnings.push_back("no covariance: " + sums.arm_unreachable);
+    return c;
+  }
   if (p == 0 || sums.points <= static_cast<size_t>(p)) {
     c.warnings.push_back("no covariance: " + std::to_string(sums.points) + " points for " +
                          std::to_string(p) + " free parameters");
@@ -404,8 +472,11 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   const double robot_residual = sums.trace_robot - (H_pinv * B).trace();
   if (robot_residual > 1.5 * sums.sum_sq) {
     std::ostringstream m;
-    m << "the stated robot accuracy (u_robot_mm " << options.u_robot_mm << ", u_robot_deg "
-      << options.u_robot_deg << ", u_jitter_mm " << options.u_jitter_mm << ") predicts "
+    m << "the stated robot accuracy ("
+      << (options.robot_model == RobotErrorModel::kArm ? "the arm's errors of uncertainty.arm, "
+                                                       : "")
+      << "u_robot_mm " << options.u_robot_mm << ", u_robot_deg " << options.u_robot_deg
+      << ", u_jitter_mm " << options.u_jitter_mm << ") predicts "
       << 100.0 * robot_residual / sums.sum_sq
       << " % of the residuals' sum of squares: it is probably too large, and the robot "
          "estimate of the uncertainty with it";

@@ -59,6 +59,21 @@
 // This is what repeated calibrations under that robot show (tested against Monte Carlo);
 // C_ind is several times smaller when the robot's error dominates.
 //
+// Arm model (uncertainty.robot_model "arm"). A 6-axis arm errs through its kinematics
+// (model/arm.h): its DH parameters kappa (per joint the zero offset, a, d, alpha: 24) wrong
+// once for the cell, shared by every scan, and its joints by noise n_j per pose. Profile j's
+// flange then lies at FK_true(q_j + n_j) where the controller recorded FK(q_j), q_j the
+// joints (the inverse kinematics of the recorded pose, along the scan from
+// uncertainty.arm.branch_deg: JointsAlongPoses), so its rigid error, in the form above, is
+//   eta_j = A_j [kappa; n_j],   A_j = d eta / d(kappa, q) at q_j (FlangeErrorJacobian)
+// and with C_j = J^T J_eta over profile j's points and kappa, n per unit of their stated std,
+//   B_arm = D D^T + sum_j (C_j A_qj)(C_j A_qj)^T,   D = sum_j C_j A_kappa,j (over every scan)
+// in place of the rigid terms (which, stated beside it, add); tr(U J_eta^T J_eta) becomes
+// sum_j tr(E_j A_j A_j^T), E_j = J_eta^T J_eta over profile j. The cell's error is one draw
+// for every scan, so it does not average out over scans the way per-scan errors do: the std
+// is then that of the true geometry (the cell's parameters in the true base frame), the
+// arm's bias counted (docs/uncertainty.md, "Against a 6-axis arm").
+//
 // Stated uncertainties (type B). A fixed parameter q held at a value with standard
 // uncertainty u_q ("u" in the configuration) moves the estimate: at the optimum
 // J_p^T r(p, q) = 0, so to first order H_pp dp + H_pq dq = 0 and
@@ -121,6 +136,12 @@ struct ScanInformation {
   Eigen::MatrixXd E;     // J_eta^T J_eta (6 x 6)
   Eigen::MatrixXd Es;    // sum s_i^2 eta_i eta_i^T (6 x 6)
   Eigen::VectorXd Jr;    // J^T r (kNumParams)
+  // robot_model "arm" (the header; empty otherwise): sum_j C_j A_j over the arm's cell errors
+  // (kNumParams x kArmCellErrors, A's columns per unit of their std), the joint noise's
+  // sum_j (C_j A_qj)(C_j A_qj)^T (kNumParams^2) and sum_j tr(E_j A_j A_j^T).
+  Eigen::MatrixXd arm_D;
+  Eigen::MatrixXd arm_noise;
+  double arm_trace = 0.0;
 };
 
 // The accumulated second moments, over all kNumParams columns (parameter units).
@@ -141,6 +162,8 @@ struct InformationSums {
   // J^T dr/dg over the accepted points (kNumParams x kNumPlateTolerances; the header), the
   // columns of the tolerances not stated zero; empty: none stated.
   Eigen::MatrixXd Hg;
+  // Non-empty: the arm model could not be applied (its message); no covariance then.
+  std::string arm_unreachable;
   DetectionNoise noise;  // sigma_v measured apart (solver/detection_noise.h); 0 triplets: not
   std::vector<ScanInformation>
       scans;  // per scan of the observations, in order (sums by hand: none)

@@ -107,6 +107,32 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
   }
   const double l2 = lever_r[0] * lever_r[0] + lever_r[1] * lever_r[1] + lever_r[2] * lever_r[2];
   const double ur = uo.u_robot_deg * kDegToRad;
+  // robot_model "arm": the arm's error at this pose (the header), per axis of {R}; NaN when the
+  // arm model does not reach the pose (the covariance is then refused too).
+  Eigen::Matrix3d arm_r = Eigen::Matrix3d::Zero();
+  if (uo.robot_model == RobotErrorModel::kArm) {
+    g.robot_arm = true;
+    std::vector<JointAngles> q;
+    size_t failed = 0;
+    const std::vector<Rigid3<double>> along(s.base_from_flange.begin(),
+                                            s.base_from_flange.begin() + g.profile + 1);
+    if (JointsAlongPoses(uo.arm, along, uo.arm_branch, &q, &failed)) {
+      Eigen::Matrix<double, 6, kArmErrorParams, Eigen::RowMajor> A;
+      const Rigid3<double> flange_from_sensor = RigidFromPose(values.data() + kHandEyeOffset);
+      FlangeErrorJacobian(uo.arm, q.back(), flange_from_sensor.t, A.data());
+      const std::array<double, kArmErrorParams> u = ArmErrorStd(uo.arm_errors);
+      for (int e = 0; e < kArmErrorParams; ++e) A.col(e) *= u[e];
+      // delta = t + omega x l = [I | -[l]x] eta, l the lever in {B}; then into {R}.
+      Eigen::Matrix<double, 3, 6> M;
+      M.leftCols<3>().setIdentity();
+      M.rightCols<3>() << 0.0, lever_b[2], -lever_b[1], -lever_b[2], 0.0, lever_b[0], lever_b[1],
+          -lever_b[0], 0.0;
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_br(base_from_plate.R);
+      arm_r = R_br.transpose() * M * A * A.transpose() * M.transpose() * R_br;
+    } else {
+      arm_r.setConstant(std::nan(""));
+    }
+  }
 
   g.covariance_estimate = covariance.estimate;
   const Eigen::MatrixXd* C = covariance.computed ? &covariance.Chosen() : nullptr;
@@ -114,7 +140,7 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
   for (int a = 0; a < 3; ++a) {
     const double det = std::pow(g.c_u[a] * g.u_u_px, 2) + std::pow(g.c_v[a] * g.u_v_px, 2);
     const double rob = uo.u_robot_mm * uo.u_robot_mm + ur * ur * (l2 - lever_r[a] * lever_r[a]) +
-                       uo.u_jitter_mm * uo.u_jitter_mm;
+                       uo.u_jitter_mm * uo.u_jitter_mm + arm_r(a, a);
     // Transformation: c_p (C - C_stated) c_p^T (C holds the stated part: the line below).
     const size_t p = covariance.params.size();
     const bool stated = C && covariance.stated.rows() == static_cast<Eigen::Index>(p);

@@ -10,6 +10,12 @@
 //                   sensor's origin to the point in {R} (a rotation omega about that origin
 //                   moves the point by omega x l, whose i-th component has variance
 //                   u_r^2 (|l|^2 - l_i^2) for omega ~ u_r per axis; a translation by t)
+//                   with uncertainty.robot_model "arm" (solver/covariance.h) also the arm's
+//                   error at the pose: delta = t + omega x l, eta = (t, omega) = A [kappa; n]
+//                   at the pose's joints, var = (R_BR^T [I | -[l]x] A A^T [I | -[l]x]^T R_BR)_ii
+//                   (kappa, n per unit std). Counted as independent of the transformation
+//                   term, though the cell's share of it is one error shared with the
+//                   calibration, which takes part of it up: the budget does not credit that.
 //   detection       u_det,i^2 = (dP_i/du u_U)^2 + (dP_i/dv u_V)^2
 //   stated          u_st,i^2 = sum_q (dP_i/dq + c_i S_q)^2 u_q^2 over the fixed parameters q
 //                   with a stated uncertainty u_q and the plate's tolerances (type B; S_q the
@@ -67,6 +73,7 @@ struct GumBudget {
   bool u_v_from_data = false;
   size_t u_v_points = 0;  // points u_V was taken from
   double u_robot_mm = 0.0, u_robot_deg = 0.0, u_jitter_mm = 0.0;
+  bool robot_arm = false;  // the robot line holds the arm model's error at the pose (above)
   CovarianceType covariance_estimate = CovarianceType::kRobot;  // which covariance u_tp used
   // Per axis X, Y, Z and, last, the Euclidean combination.
   std::array<double, 4> detection{}, robot{}, transformation{}, stated{}, combined{};

@@ -25,6 +25,8 @@ constexpr Named<LinearSolver> kLinearSolvers[] = {
     {LinearSolver::kSparseNormalCholesky, "SPARSE_NORMAL_CHOLESKY"}};
 constexpr Named<CovarianceType> kCovarianceTypes[] = {
     {CovarianceType::kRobot, "robot"}, {CovarianceType::kIndependent, "independent"}};
+constexpr Named<RobotErrorModel> kRobotErrorModels[] = {
+    {RobotErrorModel::kRigidPerScan, "rigid_per_scan"}, {RobotErrorModel::kArm, "arm"}};
 constexpr Named<MonteCarloMode> kMonteCarloModes[] = {{MonteCarloMode::kNoise, "noise"},
                                                       {MonteCarloMode::kStarts, "starts"},
                                                       {MonteCarloMode::kHandEye, "hand-eye"},
@@ -78,6 +80,7 @@ LPCAL_ENUM_STRINGS(LossType, kLossTypes)
 LPCAL_ENUM_STRINGS(ResidualForm, kResidualForms)
 LPCAL_ENUM_STRINGS(LinearSolver, kLinearSolvers)
 LPCAL_ENUM_STRINGS(CovarianceType, kCovarianceTypes)
+LPCAL_ENUM_STRINGS(RobotErrorModel, kRobotErrorModels)
 LPCAL_ENUM_STRINGS(MonteCarloMode, kMonteCarloModes)
 LPCAL_ENUM_STRINGS(StartSource, kStartSources)
 LPCAL_ENUM_STRINGS(LikelyCause, kLikelyCauses)

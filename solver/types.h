@@ -26,6 +26,12 @@ enum class LinearSolver { kDenseNormalCholesky, kDenseQr, kCgnr, kSparseNormalCh
 // uncertainty.estimate (solver/covariance.h): which covariance the result's std is.
 enum class CovarianceType { kRobot, kIndependent };
 
+// uncertainty.robot_model (solver/covariance.h): how the robot errs in the robot estimate: one
+// rigid error per scan (u_robot_mm, u_robot_deg, u_jitter_mm), or through a 6-axis arm's
+// kinematics (uncertainty.arm: errors of its joint zeros, links and twists shared by every
+// scan, joint noise per pose; model/arm.h).
+enum class RobotErrorModel { kRigidPerScan, kArm };
+
 // lpcal montecarlo --mode (solver/monte_carlo.h).
 enum class MonteCarloMode { kNoise, kStarts, kHandEye, kStated };
 
@@ -40,6 +46,7 @@ const char* ToString(LossType value);
 const char* ToString(ResidualForm value);
 const char* ToString(LinearSolver value);
 const char* ToString(CovarianceType value);
+const char* ToString(RobotErrorModel value);
 const char* ToString(MonteCarloMode value);
 const char* ToString(StartSource value);
 const char* ToString(LikelyCause value);
@@ -50,6 +57,7 @@ bool FromString(const std::string& name, LossType* value);
 bool FromString(const std::string& name, ResidualForm* value);
 bool FromString(const std::string& name, LinearSolver* value);
 bool FromString(const std::string& name, CovarianceType* value);
+bool FromString(const std::string& name, RobotErrorModel* value);
 bool FromString(const std::string& name, MonteCarloMode* value);
 bool FromString(const std::string& name, StartSource* value);
 bool FromString(const std::string& name, LikelyCause* value);
@@ -60,6 +68,7 @@ std::string Choices(LossType any);
 std::string Choices(ResidualForm any);
 std::string Choices(LinearSolver any);
 std::string Choices(CovarianceType any);
+std::string Choices(RobotErrorModel any);
 std::string Choices(MonteCarloMode any);
 std::string Choices(StartSource any);
 std::string Choices(LikelyCause any);

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "model/simulator.h"
 
@@ -90,6 +93,87 @@ TEST(ArmTest, SimulatedArmErrors) {
   other.arm_cell_seed = 6;
   EXPECT_NE(LargestPoseError(Simulate(other)), worst);
   EXPECT_EQ(LargestPoseError(Simulate(o)), worst);
+}
+
+// The flange's error Jacobian (model/arm.h) and ArmErrorStd against a Monte Carlo of the
+// simulator's own draws: arms perturbed by PerturbedArm (and the joints by their noise), the
+// sensor origin's displacement and the rotation vector at two poses of one scan 100 mm apart.
+// The linear model's covariance A S A^T (S = diag(ArmErrorStd^2)) against the draws' sample
+// covariance: every variance within 10 % (4000 draws: a variance's relative standard error is
+// sqrt(2 / 4000) = 2.2 %, so 4.5 of them) and every other entry within 0.1 of the geometric
+// mean of its two variances (a correlation's standard error is 1 / sqrt(4000) = 0.016: 6 of
+// them; a rotation of the wrong sign against the translation, or a pose's own noise counted
+// as shared, moves a correlation by its whole size). Measured: variances within 5.9 %,
+// the rest within 0.053. The model's own linearization error is ~1e-4 relative. The
+// two poses' translations are correlated > 0.5 (the arm's error is shared by the poses).
+TEST(ArmTest, FlangeErrorJacobianIsTheDrawsCovariance) {
+  const Arm nominal = GenericArm();
+  const ArmErrors errors;                        // the defaults
+  const double origin[3] = {112.0, 5.0, 220.0};  // a sensor's origin in the flange
+  std::vector<Rigid3<double>> poses(2);
+  for (int k = 0; k < 2; ++k) {
+    const double pose[6] = {1100.0 + 100.0 * k, 300.0, -100.0, 180.0, 10.0, 0.0};
+    poses[k] = RigidFromPose(pose);
+  }
+  std::vector<JointAngles> q;
+  size_t failed = 0;
+  ASSERT_TRUE(JointsAlongPoses(nominal, poses, kGenericArmBranch, &q, &failed));
+  const std::array<double, kArmErrorParams> u = ArmErrorStd(errors);
+  Eigen::Matrix<double, 12, kArmErrorParams> A;  // both poses' rows; joint noise per pose
+  A.setZero();
+  Eigen::Matrix<double, 12, 1> model_var;
+  Eigen::Matrix<double, 6, kArmErrorParams, Eigen::RowMajor> Ak;
+  Eigen::Matrix<double, 12, 12> model = Eigen::Matrix<double, 12, 12>::Zero();
+  for (int k = 0; k < 2; ++k) {
+    FlangeErrorJacobian(nominal, q[k], origin, Ak.data());
+    for (int e = 0; e < kArmErrorParams; ++e) Ak.col(e) *= u[e];
+    A.block<6, kArmErrorParams>(6 * k, 0) = Ak;
+    // The joint noise is drawn apart per pose: its block adds to the pose's own entries only.
+    model.block<6, 6>(6 * k, 6 * k) += Ak.rightCols(6) * Ak.rightCols(6).transpose();
+  }
+  model += A.leftCols(kArmCellErrors) * A.leftCols(kArmCellErrors).transpose();
+  model_var = model.diagonal();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  constexpr int kDraws = 4000;
+  Eigen::Matrix<double, 12, 12> sample = Eigen::Matrix<double, 12, 12>::Zero();
+  for (int d = 0; d < kDraws; ++d) {
+    const Arm arm = PerturbedArm(nominal, errors, rng);
+    Eigen::Matrix<double, 12, 1> eta;
+    for (int k = 0; k < 2; ++k) {
+      JointAngles at = q[k];
+      for (double& a : at) a += errors.joint_noise_deg * normal(rng);
+      const Rigid3<double> T0 = ForwardKinematics(nominal, q[k]);
+      const Rigid3<double> T = ForwardKinematics(arm, at);
+      double o0[3], o1[3];
+      Apply(T0, origin, o0);
+      Apply(T, origin, o1);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R0(T0.R), R1(T.R);
+      const Eigen::AngleAxisd aa(Eigen::Matrix3d(R1 * R0.transpose()));
+      for (int i = 0; i < 3; ++i) eta[6 * k + i] = o1[i] - o0[i];
+      eta.segment<3>(6 * k + 3) = aa.angle() * aa.axis();
+    }
+    sample += eta * eta.transpose() / kDraws;
+  }
+  double worst_var = 0.0, worst_corr = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_NEAR(sample(i, i), model_var[i], 0.10 * model_var[i]) << "entry " << i;
+    worst_var = std::max(worst_var, std::abs(sample(i, i) / model_var[i] - 1.0));
+    for (int j = 0; j < i; ++j) {
+      const double g = std::sqrt(model_var[i] * model_var[j]);
+      EXPECT_NEAR(sample(i, j), model(i, j), 0.10 * g) << "entry " << i << ", " << j;
+      worst_corr = std::max(worst_corr, std::abs(sample(i, j) - model(i, j)) / g);
+    }
+  }
+  std::printf("variances within %.3f, correlations within %.3f\n", worst_var, worst_corr);
+  for (int i = 0; i < 3; ++i) {  // the two poses' translations: the arm's shared error
+    EXPECT_GT(model(i, 6 + i) / std::sqrt(model_var[i] * model_var[6 + i]), 0.5) << "axis " << i;
+  }
+  // The joints reproduce the poses (the inverse's tolerance).
+  for (int k = 0; k < 2; ++k) {
+    const Rigid3<double> T = ForwardKinematics(nominal, q[k]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(T.t[i], poses[k].t[i], 1e-8);
+  }
 }
 
 }  // namespace

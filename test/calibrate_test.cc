@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <random>
 
 #include "model/simulator.h"
+#include "solver/covariance.h"
 #include "solver/data_checks.h"
 #include "solver/deviation.h"
 #include "solver/simulation_config.h"
@@ -443,6 +446,76 @@ TEST(DeviationTest, MomentsOfTheAcceptedPoints) {
   EXPECT_NEAR(d.std_mm, std::sqrt(1.25), 1e-15);
   EXPECT_NEAR(d.skewness, 0.0, 1e-15);
   EXPECT_NEAR(d.kurtosis, 1.64, 1e-14);
+}
+
+// The arm model of the robot estimate (uncertainty.robot_model "arm", solver/covariance.h)
+// against a full nonlinear calibration: one cell of the simulator's arm, noise-free detections
+// and no joint noise, so that the fit's offset from the true geometry is the arm's bias alone.
+// The covariance's linear model predicts that offset as dp = H^-1 (sum_j C_j A_j) w over the
+// points the final gate accepts, w the cell's errors in units of their std (the same draw,
+// PerturbedArm from the cell's seed): what its arm term D D^T is the covariance of. The
+// errors a tenth of the defaults (0.001 deg, 0.01 mm, 0.001 deg), where the response is
+// linear. Measured at 20 profiles per scan: the hand-eye's and the plate's offsets (up to
+// 0.058 mm, 0.0013 deg) within 1.3 % of the largest; 5 % leaves room for the fit's
+// convergence, while a wrong sign, column or lever moves the prediction by its whole size.
+// Not the intrinsics: their response (~1e-4) hangs on the ~90 groove-edge points the gate
+// drops, which the linear model, taken at zero error, cannot know (measured: with those points
+// counted the prediction for f moves from -3.4e-5 to -8.9e-5 mm; the fit's -4.6e-5; L, alpha
+// 50-100 % off their own offsets; the Monte Carlo over cells of docs/uncertainty.md checks
+// their std). At the default errors the weak stand-off pair Z_SZ, Z_BR leaves the linear
+// regime (0.40 against 0.48 mm predicted).
+TEST(CalibrateTest, ArmModelIsTheNonlinearFitsResponse) {
+  SimulationOptions so = SmallSimulation("arm", 20);
+  so.sigma_v_px = 0.0;
+  so.arm_errors = {0.001, 0.01, 0.001, 0.0};  // joint offsets, links, twists; no joint noise
+  so.arm_cell_seed = 5;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o = ConfigForSimulation(so, sim.scans).options;
+  o.lm.final_stage_gated = true;  // least squares over the accepted points (no Huber scale)
+  o.lm.dev_every_iteration = false;
+  o.uncertainty.robot_model = RobotErrorModel::kArm;
+  o.uncertainty.arm_errors = so.arm_errors;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  ASSERT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+  // The cell's errors, per unit of their std, from the simulator's own draw.
+  std::mt19937_64 rng(so.arm_cell_seed);
+  const Arm nominal = GenericArm();
+  const Arm actual = PerturbedArm(nominal, so.arm_errors, rng);
+  const std::array<double, kArmErrorParams> u = ArmErrorStd(so.arm_errors);
+  Eigen::VectorXd w(kArmCellErrors);
+  for (int i = 0; i < 6; ++i) {
+    w[4 * i] = (actual[i].offset_deg - nominal[i].offset_deg) / u[4 * i];
+    w[4 * i + 1] = (actual[i].a_mm - nominal[i].a_mm) / u[4 * i + 1];
+    w[4 * i + 2] = (actual[i].d_mm - nominal[i].d_mm) / u[4 * i + 2];
+    w[4 * i + 3] = (actual[i].alpha_deg - nominal[i].alpha_deg) / u[4 * i + 3];
+  }
+  const Observations obs = BuildObservations(sim.scans, o.clip, o.reduction);
+  const InformationSums sums = AccumulateInformation(
+      obs, r.values, o.plate, PlateSurface(o.lm.blend_schedule_mm.back()),
+      PointLoss::Gated(r.gate_mm), o.lm.final_stage_residual, o.uncertainty, 2);
+  std::vector<int> f;
+  for (int i = 0; i < kNumParams; ++i) {
+    if (o.optimize[i]) f.push_back(i);
+  }
+  const int n = static_cast<int>(f.size());
+  Eigen::MatrixXd H(n, n), D = Eigen::MatrixXd::Zero(n, kArmCellErrors);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) H(a, b) = sums.H(f[a], f[b]);
+    for (const ScanInformation& s : sums.scans) D.row(a) += s.arm_D.row(f[a]);
+  }
+  const Eigen::VectorXd predicted = H.ldlt().solve(D * w);
+  double largest = 0.0;  // mm and deg alike among the poses' parameters
+  for (int a = 0; a < n; ++a) {
+    if (f[a] >= kHandEyeOffset) largest = std::max(largest, std::abs(predicted[a]));
+  }
+  ASSERT_GT(largest, 0.02);  // the arm's bias here: hundredths of a millimetre
+  int checked = 0;
+  for (int a = 0; a < n; ++a) {
+    if (f[a] < kHandEyeOffset) continue;  // the intrinsics: see above
+    ++checked;
+    EXPECT_NEAR(r.values[f[a]] - so.truth[f[a]], predicted[a], 0.05 * largest) << ParamName(f[a]);
+  }
+  EXPECT_EQ(checked, 12);
 }
 
 }  // namespace

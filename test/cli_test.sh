@@ -341,6 +341,22 @@ expect_exit 0 "calibrate stated u" "$LPCAL" calibrate --scans "$WORK/scans.json"
   --config "$WORK/u.json" --out "$WORK/result-u.json"
 grep -q '"std_stated"' "$WORK/result-u.json" || fail "stated u: no std_stated"
 grep -q '"stated": {' "$WORK/result-u.json" || fail "stated u: no GUM stated row"
+# The arm model of the robot's error (uncertainty.robot_model "arm"): recorded in the result and
+# its GUM line; an arm that cannot reach the poses refuses the covariance, naming scan and
+# profile (the generic arm's long links at a tenth: 0.3 m of reach for a plate 1.2 m out).
+sed 's/"robot_model": "rigid_per_scan"/"robot_model": "arm"/' "$WORK/config.json" > "$WORK/arm.json"
+expect_exit 0 "calibrate arm model" "$LPCAL" calibrate --scans "$WORK/scans.json" \
+  --config "$WORK/arm.json" --out "$WORK/result-arm.json"
+grep -q '"robot_model": "arm"' "$WORK/result-arm.json" || fail "arm model not recorded"
+grep -q '"u_joint_offset_deg": 0.01' "$WORK/result-arm.json" || fail "arm errors not recorded"
+grep -A1 '"std_robot": {' "$WORK/result-arm.json" | grep -q '"f": [0-9]' || fail "arm model: no std"
+grep -c '"robot_model": "arm"' "$WORK/result-arm.json" | grep -q '^3$' ||
+  fail "arm model: not in the configuration, the uncertainty and the GUM budget"
+sed -E 's/^( *)(260|675|680|670)\.0(,?)$/\1\2e-1\3/' "$WORK/arm.json" > "$WORK/arm-short.json"
+expect_exit 0 "calibrate arm out of reach" "$LPCAL" calibrate --scans "$WORK/scans.json" \
+  --config "$WORK/arm-short.json" --out "$WORK/result-arm-short.json"
+grep -q 'does not reach the recorded pose of scan 0, profile' "$WORK/result-arm-short.json" ||
+  fail "unreachable arm not named"
 
 # report: the HTML page from a result and its scans (report_test.sh renders it in Chromium).
 expect_exit 0 "report" "$LPCAL" report --result "$WORK/result.json" --scans "$WORK/scans.json" \

@@ -6,7 +6,10 @@
 
 #include <array>
 #include <cmath>
+#include <random>
+#include <vector>
 
+#include "model/arm.h"
 #include "model/simulator.h"
 #include "model/transform_chain.h"
 #include "test/small_simulation.h"
@@ -232,6 +235,53 @@ TEST(GumBudgetTest, StatedLineByHand) {
   // cU moves the point along the line by ~0.09 mm/px (docs/model.md); the fit's response
   // through f must not be all of it, else the test would not see the direct term.
   EXPECT_GT(sum_st, 1e-4);
+}
+
+// The robot line under uncertainty.robot_model "arm" (solver/gum_budget.h) against a Monte
+// Carlo of the simulator's own arm: arms drawn by PerturbedArm, joint noise per draw, the point
+// at the reference pixel as the model computes it from the recorded (nominal) flange pose
+// against where the drawn arm puts it; the rigid terms 0, so the robot line is the arm's
+// alone. 4000 draws: a variance's relative standard error is 2.2 %, so 10 % is 4.5 of them
+// (measured: variances within 3.3 %); a lever of the wrong sign or a rotation in degrees moves it
+// by far more.
+TEST(GumBudgetTest, ArmRobotLineIsTheDrawsSpread) {
+  Fixture fx;
+  const ParamVector p = PaperTruth();
+  UncertaintyOptions& u = fx.options.uncertainty;
+  u.robot_model = RobotErrorModel::kArm;
+  u.u_robot_mm = u.u_robot_deg = u.u_jitter_mm = 0.0;
+  const GumBudget g = ComputeGumBudget(fx.sim.scans, fx.obs, p, OnlyF(0.0), fx.options);
+  ASSERT_TRUE(g.computed);
+  EXPECT_TRUE(g.robot_arm);
+  const Scan& scan = fx.sim.scans.scans[g.scan];
+  const std::vector<Rigid3<double>> along(scan.base_from_flange.begin(),
+                                          scan.base_from_flange.begin() + g.profile + 1);
+  std::vector<JointAngles> q;
+  size_t failed = 0;
+  ASSERT_TRUE(JointsAlongPoses(u.arm, along, u.arm_branch, &q, &failed));
+  const Rigid3<double>& recorded = along.back();
+  auto point = [&](const Rigid3<double>& base_from_flange, double* out) {
+    PlatePointFromPixel(p.data() + kIntrinsicOffset, p.data() + kHandEyeOffset,
+                        p.data() + kPlateOffset, base_from_flange, g.u_px, g.v_px, out);
+  };
+  double at_recorded[3];
+  point(recorded, at_recorded);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  constexpr int kDraws = 4000;
+  std::array<double, 3> var{};
+  for (int d = 0; d < kDraws; ++d) {
+    const Arm arm = PerturbedArm(u.arm, u.arm_errors, rng);
+    JointAngles at = q.back();
+    for (double& a : at) a += u.arm_errors.joint_noise_deg * normal(rng);
+    double moved[3];
+    point(ForwardKinematics(arm, at), moved);
+    for (int a = 0; a < 3; ++a) var[a] += std::pow(moved[a] - at_recorded[a], 2) / kDraws;
+  }
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(g.robot[a] * g.robot[a], var[a], 0.10 * var[a]) << "axis " << a;
+    std::printf("axis %d: robot line %.4f mm, draws %.4f mm\n", a, g.robot[a], std::sqrt(var[a]));
+  }
 }
 
 }  // namespace

@@ -235,6 +235,47 @@ TEST(ConfigIoTest, DefaultsAndRoundTrip) {
   EXPECT_EQ(b.gate.max_dzf, 3.0);
 }
 
+// uncertainty.robot_model "arm" and its section (docs/formats.md): read, written back, and
+// the rigid per-scan terms at 0 unless stated beside it.
+TEST(ConfigIoTest, ArmRobotModel) {
+  const CalibrationOptions a = ParseConfig(nlohmann::ordered_json::parse(R"({
+    "format": "lpcal-config/1",
+    "uncertainty": {"robot_model": "arm", "u_jitter_mm": 0.005,
+      "arm": {"dh": [[150, -90, 450, 0], [610, 0, 0, -90], [20, -90, 0, 0],
+                     [0, 90, 660, 0], [0, -90, 0, 0], [0, 0, 80, 0]],
+              "u_joint_offset_deg": 0.02, "u_link_mm": 0.05, "u_twist_deg": 0.005,
+              "u_joint_noise_deg": 0.001, "branch_deg": [-30, 30, 0, 50, 0]}}})"),
+                                           "c");
+  const UncertaintyOptions& u = a.uncertainty;
+  EXPECT_EQ(u.robot_model, RobotErrorModel::kArm);
+  EXPECT_EQ(u.u_robot_mm, 0.0);  // left out beside the arm: 0, not the rigid default 0.1
+  EXPECT_EQ(u.u_robot_deg, 0.0);
+  EXPECT_EQ(u.u_jitter_mm, 0.005);  // stated: kept
+  EXPECT_EQ(u.arm[0].a_mm, 150.0);
+  EXPECT_EQ(u.arm[1].offset_deg, -90.0);
+  EXPECT_EQ(u.arm[3].d_mm, 660.0);
+  EXPECT_EQ(u.arm[4].alpha_deg, -90.0);
+  EXPECT_EQ(u.arm_errors.joint_offset_deg, 0.02);
+  EXPECT_EQ(u.arm_errors.joint_noise_deg, 0.001);
+  EXPECT_EQ(u.arm_branch[0], -30.0);
+  const CalibrationOptions b = ParseConfig(ConfigToJson(a), "c");
+  EXPECT_EQ(b.uncertainty.robot_model, RobotErrorModel::kArm);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(b.uncertainty.arm[i].a_mm, u.arm[i].a_mm);
+    EXPECT_EQ(b.uncertainty.arm[i].alpha_deg, u.arm[i].alpha_deg);
+    EXPECT_EQ(b.uncertainty.arm[i].d_mm, u.arm[i].d_mm);
+    EXPECT_EQ(b.uncertainty.arm[i].offset_deg, u.arm[i].offset_deg);
+  }
+  EXPECT_EQ(b.uncertainty.arm_errors.twist_deg, 0.005);
+  EXPECT_EQ(b.uncertainty.arm_branch, u.arm_branch);
+  EXPECT_EQ(b.uncertainty.u_jitter_mm, 0.005);
+  // The default: one rigid error per scan, the paper robot's figures.
+  const CalibrationOptions d =
+      ParseConfig(nlohmann::ordered_json::parse(R"({"format": "lpcal-config/1"})"), "c");
+  EXPECT_EQ(d.uncertainty.robot_model, RobotErrorModel::kRigidPerScan);
+  EXPECT_EQ(d.uncertainty.u_robot_mm, 0.1);
+}
+
 TEST(ConfigIoTest, ResultReadAsConfig) {
   ParamVector v = PaperTruth();
   ParamFlags f = DefaultOptimizeFlags();
