@@ -162,6 +162,15 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
     out.warnings.push_back("invalid options: " + e);
     return out;
   }
+  if (config.uncertainty.robot_model == RobotErrorModel::kArm) {
+    // The exchange adds candidates' sums scan by scan; the arm's cell error is shared by every
+    // scan (solver/covariance.h: D D^T over all of them), which such sums cannot hold.
+    out.warnings.push_back(
+        "uncertainty.robot_model \"arm\": the proposal adds each scan's share apart, which the "
+        "arm's error shared by every scan does not allow; propose with \"rigid_per_scan\" "
+        "and predict the proposed plan with \"arm\" (lpcal plan --scans)");
+    return out;
+  }
   out.criterion = o.criterion;
   if (out.criterion.empty()) {
     for (int i : {static_cast<int>(kF), static_cast<int>(kL), static_cast<int>(kAlpha)})

@@ -293,6 +293,15 @@ VerifyResult VerifyCalibration(const ScanSet& scans, const CalibrationOptions& r
     out.warnings.push_back("invalid verify options: " + e);
     return out;
   }
+  if (requested.uncertainty.robot_model == RobotErrorModel::kArm) {
+    // Test 1's expectation takes one rigid error per scan (below); the arm's error is shared by
+    // every scan (solver/covariance.h), which it does not model yet.
+    out.warnings.push_back(
+        "uncertainty.robot_model \"arm\": verify's tests take the robot's error as one rigid "
+        "error per scan; give verify a configuration with \"rigid_per_scan\" and the arm's "
+        "per-scan accuracy (u_robot_mm, u_robot_deg, u_jitter_mm)");
+    return out;
+  }
   CalibrationOptions options = requested;
   // The statistics below decide, not DEV_max (a bound set for the calibration's own scans):
   // the located fit counts as converged when its solve did.
