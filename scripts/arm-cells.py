@@ -17,8 +17,9 @@ repeatability instead (u_robot_mm = u_robot_deg = 0, u_jitter_mm = 0.01: the joi
 RMS motion of the sensor's origin per axis, 0.008-0.012 mm on the paper's plan) against the
 apparent cell; and with the std of a calibration that states the arm itself
 (uncertainty.robot_model "arm": the generic arm's DH table and the simulated errors' std,
-the rigid terms 0; solver/covariance.h) against the true geometry. A cell's files already
-in out/arm-cells are reused.
+the rigid terms 0; solver/covariance.h) against the true geometry, with the default Huber
+final stage and with the gated one (solver.final_stage_gated). A cell's files already in
+out/arm-cells are reused.
 Usage: scripts/arm-cells.py [cells] [profiles]   (default 20 cells, 53 profiles: ~20 min)
 """
 import json
@@ -52,6 +53,8 @@ def arm_config(d):
     c.setdefault("uncertainty", {}).update(
         {"robot_model": "arm", "u_robot_mm": 0.0, "u_robot_deg": 0.0, "u_jitter_mm": 0.0})
     json.dump(c, open(d + "/config-arm.json", "w"), indent=1)
+    c.setdefault("solver", {})["final_stage_gated"] = True
+    json.dump(c, open(d + "/config-arm-gated.json", "w"), indent=1)
 
 
 def repeatability_config(d):
@@ -62,7 +65,8 @@ def repeatability_config(d):
 
 
 ratios = {"truth": {}, "apparent": {}, "apparent, independent std": {},
-          "apparent, repeatability stated": {}, "truth, arm stated": {}}
+          "apparent, repeatability stated": {}, "truth, arm stated": {},
+          "truth, arm stated, gated": {}}
 converged = 0
 for k in range(1, cells + 1):
     d = "%s/p%s/cell%d" % (out, profiles, k)
@@ -79,6 +83,7 @@ for k in range(1, cells + 1):
     rep = calibrate(d, "config-repeatability.json", "result-repeatability.json")
     arm_config(d)
     arm = calibrate(d, "config-arm.json", "result-arm.json")
+    arm_gated = calibrate(d, "config-arm-gated.json", "result-arm-gated.json")
     truth = json.load(open(d + "/truth.json"))["parameters"]
     converged += r["status"]["converged"]
     for name, p in r["parameters"].items():
@@ -95,14 +100,17 @@ for k in range(1, cells + 1):
         pa = arm["parameters"][name]
         z = (pa["value"] - truth[name]["value"]) / pa["std"]
         ratios["truth, arm stated"].setdefault(name, []).append(z)
+        pg = arm_gated["parameters"][name]
+        z = (pg["value"] - truth[name]["value"]) / pg["std"]
+        ratios["truth, arm stated, gated"].setdefault(name, []).append(z)
     print("cell %d: converged %s, DEV %.4f mm (apparent fit %.4f mm)" %
           (k, r["status"]["converged"], r["dev_mm"], ap["dev_mm"]), flush=True)
 
 print("\n%d cells, %d converged; RMS of error/std (1: the std is right)" % (cells, converged))
-print("%-7s %9s %9s %13s %14s %10s" % ("param", "truth", "apparent", "apparent/ind",
-                                       "apparent/rep", "truth/arm"))
+print("%-7s %9s %9s %13s %14s %10s %12s" % ("param", "truth", "apparent", "apparent/ind",
+                                            "apparent/rep", "truth/arm", "truth/arm,g"))
 for name in ratios["truth"]:
     rms = [math.sqrt(sum(z * z for z in ratios[ref][name]) / len(ratios[ref][name]))
            for ref in ratios]
-    print("%-7s %9.2f %9.2f %13.2f %14.2f %10.2f" % (name, rms[0], rms[1], rms[2], rms[3],
-                                                  rms[4]))
+    print("%-7s %9.2f %9.2f %13.2f %14.2f %10.2f %12.2f" % (name, rms[0], rms[1], rms[2],
+                                                         rms[3], rms[4], rms[5]))
