@@ -215,6 +215,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadNumber("depth_mm", &g.depth);
     s.ReadNumber("central_radius_mm", &g.central_radius);
     s.ReadNumber("central_depth_mm", &g.central_depth);
+    s.ReadNumber("bow_mm", &g.bow_mm);
     s.Finish();
   }
   if (j.contains("gate")) {
@@ -312,6 +313,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     }
     s.ReadNumber("u_plate_pitch_mm", &u.u_plate_pitch_mm);
     s.ReadNumber("u_plate_depth_mm", &u.u_plate_depth_mm);
+    s.ReadNumber("u_plate_flatness_mm", &u.u_plate_flatness_mm);
     s.ReadNumber("svd_threshold", &u.svd_threshold);
     s.ReadNumber("weak_threshold", &u.weak_threshold);
     s.ReadNumber("correlation_threshold", &u.correlation_threshold);
@@ -445,7 +447,8 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                 {"radius_mm", o.plate.radius},
                 {"depth_mm", o.plate.depth},
                 {"central_radius_mm", o.plate.central_radius},
-                {"central_depth_mm", o.plate.central_depth}};
+                {"central_depth_mm", o.plate.central_depth},
+                {"bow_mm", o.plate.bow_mm}};
   j["gate"] = {{"max_dz_mm", o.gate.max_dz_mm},
                {"max_dzf", o.gate.max_dzf},
                {"max_rejected_fraction", o.gate.max_rejected_fraction}};
@@ -506,6 +509,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                       {"robot_model", ToString(u.robot_model)},
                       {"u_plate_pitch_mm", u.u_plate_pitch_mm},
                       {"u_plate_depth_mm", u.u_plate_depth_mm},
+                      {"u_plate_flatness_mm", u.u_plate_flatness_mm},
                       {"svd_threshold", u.svd_threshold},
                       {"weak_threshold", u.weak_threshold},
                       {"correlation_threshold", u.correlation_threshold},

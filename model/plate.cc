@@ -17,6 +17,8 @@ std::string PlateGeometry::Check() const {
   positive(depth, "plate.depth_mm");
   positive(central_radius, "plate.central_radius_mm");
   positive(central_depth, "plate.central_depth_mm");
+  if (!std::isfinite(bow_mm) || std::abs(bow_mm) > 1.0)
+    err << "plate.bow_mm must be a number within +-1 mm (is " << bow_mm << "); ";
   if (!err.str().empty()) return err.str();
   for (bool central : {false, true}) {
     const double r = central ? central_radius : radius;

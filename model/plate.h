@@ -21,6 +21,12 @@
 // a band of lateral width about b / slope (slopes 1.33 and 1.83) around each groove edge.
 // The nearest-groove switch half-way between grooves is discontinuous in c, but there c >=
 // c_e > 1.25 b, so Ref_b is unaffected as long as b <= kMaxBlendMm.
+//
+// Flatness: the top may bow by bow_mm (0 by default), the centre above the corners,
+//   Z_bow(x, y) = bow_mm (1 - 2 (x^2 / Lx^2 + y^2 / Ly^2))
+// (1 at the centre, 1/2 at the edges' middles, 0 at the corners), added to every surface
+// above (the grooves cut into the bowed top). Its use: a measured bow stated, or its
+// standard uncertainty as a type-B term (uncertainty.u_plate_flatness_mm, solver/covariance.h).
 #ifndef LPCAL_MODEL_PLATE_H_
 #define LPCAL_MODEL_PLATE_H_
 
@@ -43,6 +49,7 @@ struct PlateGeometry {
   double depth = 4.0;            // H
   double central_radius = 12.5;  // RC
   double central_depth = 6.5;    // HC
+  double bow_mm = 0.0;           // the top's bow (the header's flatness term)
 
   // Empty if the geometry is usable, else what is wrong.
   std::string Check() const;
@@ -96,16 +103,27 @@ T SmoothMin(const T& a, const T& b, double blend) {
   return b + h * (a - b) - T(blend) * h * (T(1.0) - h);
 }
 
-// Ref_b(x, y); blend <= 0 gives the exact Ref.
+// The bow's height Z_bow(x, y) (the header).
+template <typename T>
+T BowHeight(const PlateGeometry& g, const T& x, const T& y) {
+  const double ax = 2.0 / (g.length_x * g.length_x), ay = 2.0 / (g.width_y * g.width_y);
+  return T(g.bow_mm) * (T(1.0) - T(ax) * x * x - T(ay) * y * y);
+}
+
+// Ref_b(x, y) (with the bow); blend <= 0 gives the exact Ref.
 template <typename T>
 T PlateHeight(const PlateGeometry& g, const T& x, const T& y, double blend) {
   const T cx = GrooveCircleHeight(g, x, g.MaxIndexX());
   const T cy = GrooveCircleHeight(g, y, g.MaxIndexY());
+  T h;
   if (blend <= 0.0) {
     const T& m = ScalarValue(cx) < ScalarValue(cy) ? cx : cy;
-    return ScalarValue(m) < 0.0 ? m : T(0.0);
+    h = ScalarValue(m) < 0.0 ? m : T(0.0);
+  } else {
+    h = SmoothMin(SmoothMin(cx, cy, blend), T(0.0), blend);
   }
-  return SmoothMin(SmoothMin(cx, cy, blend), T(0.0), blend);
+  if (g.bow_mm != 0.0) h += BowHeight(g, x, y);  // none: the flat plate to the last bit
+  return h;
 }
 
 // The coarse surface for the first stages of a fit from far initial values: each groove
@@ -143,8 +161,10 @@ T BlurredGrooveProfile(const PlateGeometry& g, const T& a, int max_index, double
 
 template <typename T>
 T BlurredPlateHeight(const PlateGeometry& g, const T& x, const T& y, double blur) {
-  return BlurredGrooveProfile(g, x, g.MaxIndexX(), blur) +
-         BlurredGrooveProfile(g, y, g.MaxIndexY(), blur);
+  T h = BlurredGrooveProfile(g, x, g.MaxIndexX(), blur) +
+        BlurredGrooveProfile(g, y, g.MaxIndexY(), blur);
+  if (g.bow_mm != 0.0) h += BowHeight(g, x, y);
+  return h;
 }
 
 // Which surface a residual compares with: exact (both widths 0), smooth (blend > 0) or

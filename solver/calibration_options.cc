@@ -17,9 +17,11 @@ std::string UncertaintyOptions::Check() const {
   std::ostringstream err;
   if (!(u_robot_mm >= 0.0) || !(u_robot_deg >= 0.0) || !(u_jitter_mm >= 0.0))
     err << "uncertainty: u_robot_mm, u_robot_deg and u_jitter_mm must be >= 0; ";
-  if (!(u_plate_pitch_mm >= 0.0) || !(u_plate_depth_mm >= 0.0) ||
-      !std::isfinite(u_plate_pitch_mm) || !std::isfinite(u_plate_depth_mm))
-    err << "uncertainty: u_plate_pitch_mm and u_plate_depth_mm must be finite and >= 0; ";
+  if (!(u_plate_pitch_mm >= 0.0) || !(u_plate_depth_mm >= 0.0) || !(u_plate_flatness_mm >= 0.0) ||
+      !std::isfinite(u_plate_pitch_mm) || !std::isfinite(u_plate_depth_mm) ||
+      !std::isfinite(u_plate_flatness_mm))
+    err << "uncertainty: u_plate_pitch_mm, u_plate_depth_mm and u_plate_flatness_mm must be "
+           "finite and >= 0; ";
   if (!(svd_threshold > 0.0 && svd_threshold < weak_threshold && weak_threshold < 1.0))
     err << "uncertainty: 0 < svd_threshold < weak_threshold < 1 is needed; ";
   if (!(correlation_threshold > 0.0 && correlation_threshold < 1.0))

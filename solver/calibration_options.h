@@ -215,6 +215,9 @@ struct UncertaintyOptions {
   // one cutter depth). Counted like a fixed parameter's stated u (solver/covariance.h).
   double u_plate_pitch_mm = 0.0;
   double u_plate_depth_mm = 0.0;
+  // And of its top's flatness: the bow's standard uncertainty (model/plate.h: the centre
+  // against the corners). A flatness tolerance t read as a bow anywhere within +-t: t / sqrt(3).
+  double u_plate_flatness_mm = 0.0;
   // Singular values of the Jacobian with unit columns (solver/covariance.h) below
   // svd_threshold times the largest are treated as zero in the pseudo-inverse (their
   // directions reported as unobservable); below weak_threshold times the largest a direction

@@ -290,7 +290,8 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
                                       const UncertaintyOptions& options, int threads) {
   CHECK(loss.kind != PointLoss::Kind::kCauchy) << "no final-stage covariance under Cauchy";
   const std::array<bool, kNumPlateTolerances> tolerances = {options.u_plate_pitch_mm > 0.0,
-                                                            options.u_plate_depth_mm > 0.0};
+                                                            options.u_plate_depth_mm > 0.0,
+                                                            options.u_plate_flatness_mm > 0.0};
   int n_scans = 0;
   for (const ProfileObservation& po : obs.profiles) n_scans = std::max(n_scans, po.scan + 1);
   std::vector<std::vector<size_t>> by_scan(n_scans);
@@ -318,7 +319,8 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.R = Eigen::MatrixXd::Zero(P, P);
   sums.O = Eigen::MatrixXd::Zero(P, P);
   sums.Jr = Eigen::VectorXd::Zero(P);
-  if (tolerances[0] || tolerances[1]) sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
+  if (tolerances[0] || tolerances[1] || tolerances[2])
+    sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
   // The arm's cell errors are shared by every scan: their sum D = sum_j C_j A_j over all.
   const bool arm = options.robot_model == RobotErrorModel::kArm;
   Eigen::MatrixXd arm_D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
@@ -508,6 +510,7 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   for (int q = 0; q < P; ++q) u[q] = free[q] ? 0.0 : std::max(0.0, stated_u[q]);
   u[P] = options.u_plate_pitch_mm;
   u[P + 1] = options.u_plate_depth_mm;
+  u[P + 2] = options.u_plate_flatness_mm;
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, Q);
   bool any_stated = false;
   for (int q = 0; q < Q; ++q) {
@@ -528,16 +531,23 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   return c;
 }
 
-const char* PlateToleranceName(int g) { return g == 0 ? "plate_pitch_mm" : "plate_depth_mm"; }
+const char* PlateToleranceName(int g) {
+  static const char* const kNames[kNumPlateTolerances] = {"plate_pitch_mm", "plate_depth_mm",
+                                                          "plate_flatness_mm"};
+  CHECK(g >= 0 && g < kNumPlateTolerances);
+  return kNames[g];
+}
 
 PlateGeometry PlateWithTolerance(const PlateGeometry& plate, int g, double delta) {
   CHECK(g >= 0 && g < kNumPlateTolerances);
   PlateGeometry out = plate;
   if (g == 0) {
     out.pitch += delta;
-  } else {
+  } else if (g == 1) {
     out.depth += delta;
     out.central_depth += delta;
+  } else {
+    out.bow_mm += delta;
   }
   return out;
 }

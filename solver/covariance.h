@@ -81,9 +81,10 @@
 //   C_stated = S U_q S^T,   U_q = diag(u_q^2),
 // added to both C_ind and C_rob (the fixed value's error is independent of the noise and the
 // robot's). C_stated and S are kept apart for the GUM budget (solver/gum_budget.h).
-// The plate's tolerances (uncertainty.u_plate_pitch_mm, u_plate_depth_mm) are two more such
-// columns: H_pg = J^T dr/dg over the accepted points, dr/dg by central differences of the
-// residuals with the plate's pitch (or both groove depths) moved by +-kPlateStepMm.
+// The plate's tolerances (uncertainty.u_plate_pitch_mm, u_plate_depth_mm,
+// u_plate_flatness_mm) are three more such columns: H_pg = J^T dr/dg over the accepted points,
+// dr/dg by central differences of the residuals with the plate's pitch (or both groove depths, or
+// its bow) moved by +-kPlateStepMm.
 #ifndef LPCAL_SOLVER_COVARIANCE_H_
 #define LPCAL_SOLVER_COVARIANCE_H_
 
@@ -110,9 +111,9 @@ constexpr double kDirectionComponent = 0.1;
 constexpr size_t kMinNoiseTriplets = 1000;
 
 // The plate's tolerances as stated columns after the kNumParams parameters: 0 the pitch D,
-// 1 the groove depth (H and HC together).
-constexpr int kNumPlateTolerances = 2;
-const char* PlateToleranceName(int g);  // "plate_pitch_mm", "plate_depth_mm"
+// 1 the groove depth (H and HC together), 2 the top's bow (model/plate.h).
+constexpr int kNumPlateTolerances = 3;
+const char* PlateToleranceName(int g);  // "plate_pitch_mm", "plate_depth_mm", "plate_flatness_mm"
 // The plate with tolerance g moved by delta (mm).
 PlateGeometry PlateWithTolerance(const PlateGeometry& plate, int g, double delta);
 // The central-difference step: 1 um, a fifth of the final blend width (5 um) and far above

@@ -212,17 +212,23 @@ TEST(CalibrateTest, StatedUncertaintyOfFixedCuIsTheRefitsResponse) {
 // lpcal calibrate on the paper preset at 40 profiles, u = 0.01 mm: the pitch moves f by
 // 0.0024 mm, alpha by 0.0035 deg, L by 0.0086 mm (the plate is the length standard), the
 // depth Z_BR by 0.0084 mm, each within 2.5 % of the refit. One-sided refits (a pitch below 25
-// mm would refuse the coarse blur of 12.5 mm), so 5 % also holds their O(u) curvature.
+// mm would refuse the coarse blur of 12.5 mm), so 5 % also holds their O(u) curvature. The
+// flatness (the top's bow, model/plate.h) at u = 0.05 mm, where the refits' convergence noise
+// (~1e-6 in p2) stays below 5 %: measured here Z_BR 0.0485 against 0.0483 mm refitted, p2
+// 5.11e-5 against 5.02e-5 (at u = 0.01 p2 missed by 10 %: the noise, not the model).
 TEST(CalibrateTest, PlateTolerancesAreTheRefitsResponse) {
   const SimRun base = CalibrateSim("detection-only", 20, 4);
   const SimulationOutput& sim = base.sim;
   const CalibrationOptions& o = base.options;
   const CalibrationResult& nominal = base.result;
   ASSERT_TRUE(nominal.converged);
-  const double u = 0.01;
   for (int g = 0; g < kNumPlateTolerances; ++g) {
+    const double u = g == 2 ? 0.05 : 0.01;
     CalibrationOptions stated = o, moved = o;
-    (g == 0 ? stated.uncertainty.u_plate_pitch_mm : stated.uncertainty.u_plate_depth_mm) = u;
+    double* stated_u[kNumPlateTolerances] = {&stated.uncertainty.u_plate_pitch_mm,
+                                             &stated.uncertainty.u_plate_depth_mm,
+                                             &stated.uncertainty.u_plate_flatness_mm};
+    *stated_u[g] = u;
     moved.plate = PlateWithTolerance(o.plate, g, u);
     const CalibrationResult r = lpcal::Calibrate(sim.scans, stated);
     const CalibrationResult m = lpcal::Calibrate(sim.scans, moved);
@@ -238,6 +244,8 @@ TEST(CalibrateTest, PlateTolerancesAreTheRefitsResponse) {
       ++checked;
       EXPECT_NEAR(linear, std::abs(m.values[i] - nominal.values[i]), 0.05 * linear)
           << PlateToleranceName(g) << " " << ParamName(i);
+      std::printf("%s %s: linear %.6g, refit %.6g\n", PlateToleranceName(g), ParamName(i), linear,
+                  std::abs(m.values[i] - nominal.values[i]));
     }
     EXPECT_GE(checked, 1) << PlateToleranceName(g);
     EXPECT_GT(r.gum.stated[3], 0.0);

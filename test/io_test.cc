@@ -219,7 +219,11 @@ TEST(ConfigIoTest, DefaultsAndRoundTrip) {
   o.powell.search.line_tolerance = 2e-4;
   o.powell.search.max_evaluations = 12345;
   o.lm.min_stage_points = 500;
+  o.plate.bow_mm = 0.012;
+  o.uncertainty.u_plate_flatness_mm = 0.007;
   const CalibrationOptions b = ParseConfig(ConfigToJson(o), "c");
+  EXPECT_EQ(b.plate.bow_mm, 0.012);
+  EXPECT_EQ(b.uncertainty.u_plate_flatness_mm, 0.007);
   EXPECT_EQ(b.method, SolverMethod::kPowell);
   EXPECT_EQ(b.powell.max_iterations, 7);
   EXPECT_EQ(b.powell.seed, 42);

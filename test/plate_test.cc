@@ -40,6 +40,29 @@ TEST(PlateTest, ExactHeightAtKnownPoints) {
   EXPECT_NEAR(ExactPlateHeight(kPlate, 33.0, 12.5), 0.0, 1e-14);
 }
 
+// A bowed top (model/plate.h): b at the centre, b/2 at the edges' middles, 0 at the corners,
+// added to the grooves (a groove bottom at (25, 12.5): -4 + b (1 - 2 (25^2/320^2 +
+// 12.5^2/240^2)) = -4 + 0.982367621528 b); the same on the smooth and the blurred surfaces.
+TEST(PlateTest, BowByHand) {
+  PlateGeometry bowed = kPlate;
+  bowed.bow_mm = 0.02;
+  EXPECT_NEAR(ExactPlateHeight(bowed, 12.5, 12.5) - ExactPlateHeight(kPlate, 12.5, 12.5),
+              0.02 * (1.0 - 2.0 * (12.5 * 12.5 / (320.0 * 320.0) + 12.5 * 12.5 / (240.0 * 240.0))),
+              1e-15);
+  EXPECT_NEAR(ExactPlateHeight(bowed, 25.0, 12.5), -4.0 + 0.02 * 0.982367621528, 1e-13);
+  EXPECT_NEAR(BowHeight(bowed, 0.0, 0.0), 0.02, 1e-16);
+  EXPECT_NEAR(BowHeight(bowed, 160.0, 0.0), 0.01, 1e-16);
+  EXPECT_NEAR(BowHeight(bowed, 0.0, -120.0), 0.01, 1e-16);
+  EXPECT_NEAR(BowHeight(bowed, 160.0, 120.0), 0.0, 1e-16);
+  for (double blend : {0.3, 0.005}) {
+    EXPECT_NEAR(PlateHeight(bowed, 12.5, 40.0, blend) - PlateHeight(kPlate, 12.5, 40.0, blend),
+                BowHeight(bowed, 12.5, 40.0), 1e-15);
+  }
+  EXPECT_NEAR(
+      BlurredPlateHeight(bowed, 30.0, 40.0, 12.5) - BlurredPlateHeight(kPlate, 30.0, 40.0, 12.5),
+      BowHeight(bowed, 30.0, 40.0), 1e-15);
+}
+
 // The smooth plate lies within [Ref - b/2, Ref] and equals Ref far from any edge; the
 // largest deviation found on a dense sweep is printed per width (docs/model.md).
 TEST(PlateTest, SmoothDeviationBoundAtEachWidth) {
