@@ -37,7 +37,7 @@ struct MethodOutcome {
   std::vector<StageRecord> stages;
   std::vector<ShiftSearchRecord> shift_searches;
   std::vector<AttemptRecord> attempts;
-  std::vector<GaugeHold> gauge;  // LM: the parameters held for null directions (gauge.h)
+  std::vector<GaugeHold> gauge;               // the parameters held for null directions (gauge.h)
   std::optional<AutoStartResult> auto_start;  // LM: the fallback's search, when it ran
   int plate_quarter_turns = 0;                // solver/pitch_shift.h, NearestPlateTwin
   int plate_exact_twins = 1;

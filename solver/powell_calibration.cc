@@ -10,7 +10,9 @@
 #include <sstream>
 #include <vector>
 
+#include "solver/covariance.h"
 #include "solver/deviation.h"
+#include "solver/gauge.h"
 #include "solver/powell.h"
 #include "solver/start_attempts.h"
 #include "solver/uniform.h"
@@ -170,6 +172,28 @@ MethodOutcome PowellSearch(const Observations& obs, const CalibrationOptions& gi
     outcome.evaluations = evaluations;
     outcome.values = best;
     return outcome;
+  }
+
+  // The gauge (the header): held for the paper's search and its restarts.
+  if (options.lm.gauge_threshold > 0.0) {
+    const Eigen::MatrixXd R = SquareRootInformation(
+        obs, best, options.plate, PlateSurface(options.lm.blend_schedule_mm.front()),
+        ResidualForm::kHeight, 1, threads);
+    outcome.gauge = FindGauge(R, options.optimize, options.uncertainty.svd_threshold,
+                              options.lm.gauge_threshold);
+    for (GaugeHold& h : outcome.gauge) {
+      h.value = best[h.param];
+      free.erase(std::remove(free.begin(), free.end(), h.param), free.end());
+    }
+    any_restart_interval = false;
+    for (int i : free) any_restart_interval = any_restart_interval || options.ri[i] > 0.0;
+    if (free.empty()) {  // every free parameter on a null direction: nothing to search
+      outcome.warnings.push_back("every free parameter lies on a null direction of the data");
+      outcome.values = best;
+      outcome.evaluations = evaluations;
+      outcome.dev = ExactDev(obs, best, given);
+      return outcome;
+    }
   }
 
   std::mt19937_64 rng(static_cast<uint64_t>(po.seed));

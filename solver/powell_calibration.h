@@ -26,6 +26,14 @@
 // (measured at 16x8, docs/benchmarks.md); LM gets this start from its coarse stage too, so
 // the two methods are compared on the same footing.
 //
+// The gauge (lpcal's, as for LM: solver/gauge.h): after the coarse start, R of the height
+// residuals' Jacobian on the smooth surface of LM's first blend width, the one LM searches it
+// on (SquareRootInformation over every profile);
+// the parameters of its (nearly) null directions below solver.gauge_threshold are held at
+// their values for the paper's search and its restarts (a restart interval along a null
+// direction is a walk the merit cannot see, and the search's line minimizations along it end
+// anywhere), recorded in the outcome's gauge and named in the warnings (solver/calibrate.cc).
+//
 // Restarts (eq. 16). After the first local minimum C^opt, each further local minimization
 // starts from C^new_i = C^opt_i + U(-RI_i, RI_i) (only free parameters with RI_i > 0; the random
 // numbers from a seeded 64-bit Mersenne twister, mapped to [0, 1) by their top 53 bits, so the

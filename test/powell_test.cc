@@ -195,6 +195,7 @@ TEST(PowellCalibrationTest, ReachesTheDevOfLevenbergMarquardt) {
   ASSERT_TRUE(r.lm.converged);
   ASSERT_TRUE(r.powell.converged) << (r.powell.warnings.empty() ? "" : r.powell.warnings.front());
   EXPECT_EQ(r.powell.method, SolverMethod::kPowell);
+  EXPECT_TRUE(r.powell.gauge.empty());  // the paper's fixed set leaves no null direction
   // The acceptance: Powell's DEV within 2 % of LM's. LM minimizes the same gated
   // squares in its final stage, so it should not lose by more than a trace either.
   EXPECT_LT(r.powell.dev_mm, r.lm.dev_mm * 1.02);
@@ -270,6 +271,36 @@ TEST(PowellCalibrationTest, AFarOffStartEndsAtTheTruthFromTheAutomaticStart) {
   }
   EXPECT_LT(translation, 2.0);
   EXPECT_LT(rotation, 0.5);
+}
+
+// Every parameter free (but sx, sz, which image rows cannot carry): the gauge (solver/gauge.h)
+// holds theta and dU, the model's exactly null directions (theta with the hand-eye rotation,
+// dU with f: docs/model.md, "The gauge"), at their start values for Powell's search as for
+// LM's, and names them in the warnings. A short search (3 local minimizations of at most 30
+// sweeps): what is checked is what the search is allowed to move, not where it ends.
+TEST(PowellCalibrationTest, HoldsTheGauge) {
+  SimulationOptions so = SmallSimulation("paper", 40);
+  so.seed = 11;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o;
+  HoldFixedAtTruth(so.truth, &o);
+  for (int i = 0; i < kNumParams; ++i) o.optimize[i] = i != kSX && i != kSZ;
+  o.reduction = {32, 4};
+  o.method = SolverMethod::kPowell;
+  o.powell.max_iterations = 3;
+  o.powell.search.max_sweeps = 30;
+  o.fallback_to_auto_start = false;
+  const CalibrationResult r = Calibrate(sim.scans, o);
+  std::vector<int> held;
+  for (const GaugeHold& h : r.gauge) held.push_back(h.param);
+  for (int i : {static_cast<int>(kTheta), static_cast<int>(kDU)}) {
+    EXPECT_NE(std::find(held.begin(), held.end(), i), held.end()) << ParamName(i) << " not held";
+    EXPECT_EQ(r.values[i], o.values[i]) << ParamName(i);  // at its start value, untouched
+    EXPECT_FALSE(r.optimized[i]) << ParamName(i);
+  }
+  int named = 0;
+  for (const std::string& w : r.warnings) named += w.find("theta") != std::string::npos;
+  EXPECT_GE(named, 1);
 }
 
 }  // namespace
