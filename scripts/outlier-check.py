@@ -37,6 +37,7 @@ def calibrate(d, config, result):
 
 
 all_z = {"huber": [], "gate": []}
+beyond3 = []
 print("%-15s %4s %5s %9s %9s %9s %11s %9s %5s" % ("preset", "seed", "F", "max|z|H", "max|z|G",
                                                  "|H-G|/std", "stdH/G", "beyond c", "conv"))
 for preset, seed in cases:
@@ -57,6 +58,9 @@ for preset, seed in cases:
             if not p["optimized"] or p["std"] is None or q["std"] is None:
                 continue
             zh.append((p["value"] - truth[name]["value"]) / p["std"])
+            if abs(zh[-1]) > 3:
+                beyond3.append("%s seed %d, %s outliers: %s at %.2f std (Huber)" %
+                               (preset, seed, f, name, zh[-1]))
             zg.append((q["value"] - truth[name]["value"]) / q["std"])
             diff.append(abs(p["value"] - q["value"]) / q["std"])
             ratio.append(p["std"] / q["std"])
@@ -68,6 +72,9 @@ for preset, seed in cases:
         print("%-15s %4d %5s %9.2f %9.2f %9.2f %5.2f-%4.2f %8.2f%% %5s" %
               (preset, seed, f, max(map(abs, zh)), max(map(abs, zg)), max(diff), min(ratio),
                max(ratio), beyond, conv), flush=True)
+for line in beyond3:
+    print(line)
+# A right std puts a share 0.0027 of normal errors beyond 3 std: ~1 of 360.
 for loss, z in all_z.items():
     print("%s: %d values, %d beyond 3 std, RMS %.2f" %
           (loss, len(z), sum(abs(x) > 3 for x in z), math.sqrt(sum(x * x for x in z) / len(z))))
