@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -59,26 +60,50 @@ PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& v
   const int m = std::max(0, options.max_shift);
   const int side = 2 * m + 1;
   const double cap2 = options.cap_mm * options.cap_mm;
-  std::vector<double> score(static_cast<size_t>(side * side), 0.0);
-  ParallelFor(score.size(), threads, [&](size_t begin, size_t end) {
-    for (size_t c = begin; c < end; ++c) {
-      const double dx = (static_cast<int>(c) % side - m) * plate.pitch;
-      const double dy = (static_cast<int>(c) / side - m) * plate.pitch;
-      double s = 0.0;
-      for (const std::array<double, 3>& p : points) {
-        const double x = p[0] - dx, y = p[1] - dy;  // the point in the shifted plate's frame
-        if (!plate.Contains(x, y)) {
-          s += cap2;
-          continue;
-        }
-        const double e = ExactPlateHeight(plate, x, y) - p[2];
-        s += std::min(e * e, cap2);
+  // S(i, j) / (N c^2) of shift c over every `every`-th point.
+  auto score_of = [&](size_t c, size_t every) {
+    const double dx = (static_cast<int>(c) % side - m) * plate.pitch;
+    const double dy = (static_cast<int>(c) / side - m) * plate.pitch;
+    double s = 0.0;
+    size_t n = 0;
+    for (size_t k = 0; k < points.size(); k += every, ++n) {
+      const std::array<double, 3>& p = points[k];
+      const double x = p[0] - dx, y = p[1] - dy;  // the point in the shifted plate's frame
+      if (!plate.Contains(x, y)) {
+        s += cap2;
+        continue;
       }
-      score[c] = s / (cap2 * static_cast<double>(points.size()));
+      const double e = ExactPlateHeight(plate, x, y) - p[2];
+      s += std::min(e * e, cap2);
     }
-  });
+    return s / (cap2 * static_cast<double>(n));
+  };
+  // Two passes (the header): every shift over every kCoarseEvery-th point, then over all of
+  // them the place itself and each shift within kCoarseMargin of the coarse best; the others
+  // cannot be the best nor within min_gain of it, and keep +infinity.
+  const size_t n_shifts = static_cast<size_t>(side * side);
   const size_t here = static_cast<size_t>(m * side + m);
+  std::vector<double> coarse(n_shifts, 0.0);
+  const bool two_pass = points.size() / kCoarseEvery >= options.min_coarse_points;
+  if (two_pass) {
+    ParallelFor(n_shifts, threads, [&](size_t begin, size_t end) {
+      for (size_t c = begin; c < end; ++c) coarse[c] = score_of(c, kCoarseEvery);
+    });
+  }
+  const double coarse_best = *std::min_element(coarse.begin(), coarse.end());
+  std::vector<size_t> candidates;
+  for (size_t c = 0; c < n_shifts; ++c) {
+    if (!two_pass || c == here ||
+        coarse[c] <= coarse_best + std::max(kCoarseMargin, 5.0 * options.min_gain)) {
+      candidates.push_back(c);
+    }
+  }
+  std::vector<double> score(n_shifts, std::numeric_limits<double>::infinity());
+  ParallelFor(candidates.size(), threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) score[candidates[k]] = score_of(candidates[k], 1);
+  });
   result.score_current = score[here];
+  result.shifts_scored = candidates.size();
   size_t best = here;
   for (size_t c = 0; c < score.size(); ++c) {
     if (score[c] < score[best]) best = c;

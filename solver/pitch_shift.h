@@ -17,6 +17,15 @@
 // points moved from beyond the cap to a fit): a tie (scans that see neither a central groove
 // nor an edge) keeps the current place and is reported as ambiguous. The score needs only the
 // plate-frame points, computed once: S costs N plate heights per shift.
+//
+// In two passes when N / kCoarseEvery >= min_coarse_points: every shift over every
+// kCoarseEvery-th point first, then over all N only the current place and the shifts whose
+// coarse score lies within max(kCoarseMargin, 5 min_gain) of the coarse best (typically the
+// place and its neighbours when the plate sits right: 81 shifts cost ~10 + k passes of N/8
+// instead of 81). The coarse score estimates a share of points, so its error is at most
+// sqrt(0.25 / 4000) = 0.008 at the smallest coarse subset; the margin 0.05 is 6 of those,
+// and a shift left out cannot be the best nor within min_gain (0.01) of it: the decision and
+// every reported score are those of the one-pass search.
 #ifndef LPCAL_SOLVER_PITCH_SHIFT_H_
 #define LPCAL_SOLVER_PITCH_SHIFT_H_
 
@@ -28,6 +37,9 @@
 
 namespace lpcal {
 
+constexpr size_t kCoarseEvery = 8;
+constexpr double kCoarseMargin = 0.05;
+
 struct PitchShiftOptions {
   int max_shift = 4;          // pitches along each axis (the paper's plate: 6 x 4 grooves a side)
   double cap_mm = 1.0;        // c: the paper's absolute gate (eq. 17, max_dz)
@@ -37,6 +49,8 @@ struct PitchShiftOptions {
   // 100-fold (0.27 -> 0.0025, the test); a fit wrong everywhere only by chance (0.42 -> 0.39
   // on a mislabelled-pose fit), where reruns would cost time and change nothing.
   double max_ratio = 0.5;
+  // The two passes (above) from this many coarse points on (N / kCoarseEvery); fewer: one.
+  size_t min_coarse_points = 4000;
 };
 
 struct PitchShiftResult {
@@ -47,6 +61,7 @@ struct PitchShiftResult {
   double score_current = 0.0;  // S(0, 0) / (N c^2): the share-equivalent beyond the cap
   double score_best = 0.0;     // S(i, j) / (N c^2)
   bool ambiguous = false;      // another shift is within min_gain of the best
+  size_t shifts_scored = 0;    // over all N points (the two passes, the header)
   bool Moves() const { return shift_x != 0 || shift_y != 0; }
   std::string Describe() const;  // for the result's record and the warnings
 };

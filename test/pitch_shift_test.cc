@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "model/simulator.h"
 #include "solver/calibrate.h"
@@ -90,6 +91,31 @@ TEST(PitchShiftTest, TheTruthStaysAndAShiftedPlateIsFoundBack) {
     EXPECT_NEAR(r.score_best, here.score_current, 1e-12) << r.Describe();
     EXPECT_GT(r.score_current - r.score_best, 10.0 * po.min_gain) << r.Describe();  // 0.21+
     std::printf("(%d, %d) over: %s\n", i, j, r.Describe().c_str());
+  }
+}
+
+// The two passes (pitch_shift.h) against the one-pass search over every shift, on the plate in
+// place and moved by whole pitches: the same shift, scores and ambiguity to the last bit (the
+// full scores are the same sums), with far fewer shifts scored over all the points.
+TEST(PitchShiftTest, TwoPassesDecideAsOne) {
+  const Sim& sim = DetectionOnly();
+  const PlateGeometry plate;
+  PitchShiftOptions two, one;
+  one.min_coarse_points = std::numeric_limits<size_t>::max();
+  for (const auto& [i, j] : {std::pair{0, 0}, std::pair{0, 3}, std::pair{-2, 1}, std::pair{1, 0}}) {
+    const ParamVector off = ShiftPlateByPitches(PaperTruth(), plate, i, j);
+    const PitchShiftResult a = SearchPitchShifts(sim.obs, off, plate, two, 2);
+    const PitchShiftResult b = SearchPitchShifts(sim.obs, off, plate, one, 2);
+    EXPECT_EQ(a.shift_x, b.shift_x);
+    EXPECT_EQ(a.shift_y, b.shift_y);
+    EXPECT_EQ(a.score_current, b.score_current);
+    EXPECT_EQ(a.score_best, b.score_best);
+    EXPECT_EQ(a.ambiguous, b.ambiguous);
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(b.shifts_scored, 81u);
+    EXPECT_LE(a.shifts_scored, 10u) << a.Describe();
+    std::printf("(%d, %d): %zu of 81 shifts over all %zu points\n", i, j, a.shifts_scored,
+                a.points);
   }
 }
 
