@@ -20,7 +20,7 @@ apparent cell; and with the std of a calibration that states the arm itself
 the rigid terms 0; solver/covariance.h) against the true geometry, with the default Huber
 final stage and with the gated one (solver.final_stage_gated). A cell's files already in
 out/arm-cells are reused.
-Usage: scripts/arm-cells.py [cells] [profiles]   (default 20 cells, 53 profiles: ~20 min)
+Usage: scripts/arm-cells.py [cells] [profiles]   (default 20 cells, 53 profiles: ~6 min on 2 cores)
 """
 import json
 import math
