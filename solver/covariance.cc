@@ -142,10 +142,10 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   Eigen::MatrixXd M, W, Rm = Eigen::MatrixXd::Zero(K, K), Rw = Eigen::MatrixXd::Zero(K - 1, K - 1);
   Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(q, q);
   const bool detection = form == ResidualForm::kDetection;
+  const Eigen::MatrixXd Keta = ProfileEta(xyz, q);  // [J_q | L] -> eta
   // The arm model (the header): each profile's joints, and the sums of C_j A_j.
   const bool arm = options.robot_model == RobotErrorModel::kArm;
   std::vector<JointAngles> joints;
-  const std::array<double, kArmErrorParams> arm_std = ArmErrorStd(options.arm_errors);
   Eigen::MatrixXd arm_D, arm_noise;
   if (arm) {
     std::vector<Rigid3<double>> poses;
@@ -241,12 +241,9 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     info.g2 += GtG.trace();
     if (arm) {  // C_j = J^T J_eta over the profile; eta_j = A_j (cell errors, joint noise)
       const Eigen::MatrixXd Mp = Rp.transpose() * Rp;
-      const Eigen::MatrixXd Cj = Mp.topLeftCorner(q, K - 1) * ProfileEta(xyz, q);
-      const Eigen::MatrixXd Ej =
-          ProfileEta(xyz, q).transpose() * Mp.topLeftCorner(K - 1, K - 1) * ProfileEta(xyz, q);
-      Eigen::Matrix<double, 6, kArmErrorParams, Eigen::RowMajor> A;
-      FlangeErrorJacobian(options.arm, joints[in_scan], flange_from_sensor.t, A.data());
-      for (int e = 0; e < kArmErrorParams; ++e) A.col(e) *= arm_std[e];  // per unit std
+      const Eigen::MatrixXd Cj = Mp.topLeftCorner(q, K - 1) * Keta;
+      const Eigen::MatrixXd Ej = Keta.transpose() * Mp.topLeftCorner(K - 1, K - 1) * Keta;
+      const ArmErrorMatrix A = ArmErrorPerStd(options, joints[in_scan], flange_from_sensor.t);
       arm_D.noalias() += Cj * A.leftCols(kArmCellErrors);
       const Eigen::MatrixXd Cn = Cj * A.rightCols(kArmErrorParams - kArmCellErrors);
       arm_noise.noalias() += Cn * Cn.transpose();
@@ -258,7 +255,6 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   // Back to the header's layout: eta = [g, L] with g = -J_xyz.
   const Eigen::MatrixXd MtM = Rm.transpose() * Rm;
   const Eigen::MatrixXd WtW = Rw.transpose() * Rw;
-  const Eigen::MatrixXd Keta = ProfileEta(xyz, q);
   if (arm) {
     info.arm_D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
     info.arm_noise = Eigen::MatrixXd::Zero(P, P);
@@ -529,6 +525,15 @@ CovarianceEstimate CovarianceFromInformation(const InformationSums& sums, const 
   }
   c.computed = true;
   return c;
+}
+
+ArmErrorMatrix ArmErrorPerStd(const UncertaintyOptions& options, const JointAngles& q,
+                              const double origin_in_flange[3]) {
+  ArmErrorMatrix A;
+  FlangeErrorJacobian(options.arm, q, origin_in_flange, A.data());
+  const std::array<double, kArmErrorParams> u = ArmErrorStd(options.arm_errors);
+  for (int e = 0; e < kArmErrorParams; ++e) A.col(e) *= u[e];
+  return A;
 }
 
 const char* PlateToleranceName(int g) {

@@ -120,6 +120,12 @@ PlateGeometry PlateWithTolerance(const PlateGeometry& plate, int g, double delta
 // the residuals' rounding (~1e-13 mm, so ~1e-7 relative in the derivative).
 constexpr double kPlateStepMm = 1e-3;
 
+// The arm model's eta (the header) at joints q per unit of each arm error's stated std:
+// FlangeErrorJacobian's columns times ArmErrorStd(options.arm_errors) (model/arm.h).
+using ArmErrorMatrix = Eigen::Matrix<double, 6, kArmErrorParams, Eigen::RowMajor>;
+ArmErrorMatrix ArmErrorPerStd(const UncertaintyOptions& options, const JointAngles& q,
+                              const double origin_in_flange[3]);
+
 // One scan's share of the sums, over its accepted points (what lpcal verify's residual test
 // needs, solver/verify.h): eta the scan's rigid robot error (the header), s_i the scales.
 struct ScanInformation {

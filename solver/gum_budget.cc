@@ -117,11 +117,8 @@ GumBudget ComputeGumBudget(const ScanSet& scans, const Observations& obs, const 
     const std::vector<Rigid3<double>> along(s.base_from_flange.begin(),
                                             s.base_from_flange.begin() + g.profile + 1);
     if (JointsAlongPoses(uo.arm, along, uo.arm_branch, &q, &failed)) {
-      Eigen::Matrix<double, 6, kArmErrorParams, Eigen::RowMajor> A;
       const Rigid3<double> flange_from_sensor = RigidFromPose(values.data() + kHandEyeOffset);
-      FlangeErrorJacobian(uo.arm, q.back(), flange_from_sensor.t, A.data());
-      const std::array<double, kArmErrorParams> u = ArmErrorStd(uo.arm_errors);
-      for (int e = 0; e < kArmErrorParams; ++e) A.col(e) *= u[e];
+      const ArmErrorMatrix A = ArmErrorPerStd(uo, q.back(), flange_from_sensor.t);
       // delta = t + omega x l = [I | -[l]x] eta, l the lever in {B}; then into {R}.
       Eigen::Matrix<double, 3, 6> M;
       M.leftCols<3>().setIdentity();
