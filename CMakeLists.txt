@@ -37,6 +37,7 @@ find_package(gflags REQUIRED)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+find_package(simdjson 3.0 REQUIRED)  # the scans reader (io/scans_simdjson.h)
 
 # Revision recorded in every result file.
 execute_process(COMMAND git rev-parse --short=12 HEAD

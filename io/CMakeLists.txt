@@ -1,11 +1,12 @@
 add_library(lpcal_io atomic_file.cc scans_io.cc config_io.cc result_io.cc ply_writer.cc
                      benchmark_io.cc sha256.cc monte_carlo_io.cc png_encode.cc
                      report_html.cc pose_convention.cc json_file.cc json_reader.cc
-                     robot_frames.cc import_profiles.cc plan_io.cc verify_io.cc html_util.cc verify_html.cc)
+                     robot_frames.cc import_profiles.cc plan_io.cc verify_io.cc html_util.cc verify_html.cc
+                     scans_simdjson.cc file_text.cc)
 add_library(lpcal::io ALIAS lpcal_io)
 set_target_properties(lpcal_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(lpcal_io PUBLIC lpcal_solver nlohmann_json::nlohmann_json PNG::PNG
-                      PRIVATE $<BUILD_INTERFACE:lpcal_options>)
+                      PRIVATE $<BUILD_INTERFACE:lpcal_options> simdjson::simdjson)
 target_compile_definitions(lpcal_io PRIVATE LPCAL_VERSION="${PROJECT_VERSION}"
                            LPCAL_GIT_REVISION="${LPCAL_GIT_REVISION}")
 install(TARGETS lpcal_io EXPORT lpcalTargets

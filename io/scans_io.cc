@@ -16,8 +16,11 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/file_text.h"
 #include "io/input_error.h"
 #include "io/pose_convention.h"
+#include "io/scans_content.h"
+#include "io/scans_simdjson.h"
 
 namespace lpcal {
 
@@ -47,32 +50,11 @@ struct Frame {
   std::set<std::string> seen;  // keys seen in an object frame
 };
 
-// One pose as the file gives it: the numbers of its pose_convention (io/pose_convention.h).
-using RawPose = std::array<double, kMaxPoseNumbers>;
-
-struct ScanBuild {
-  std::string id;
-  bool has_id = false, has_poses = false, has_profiles = false;
-  std::vector<RawPose> poses;
-  std::vector<double> values;         // all profile values, row after row (image_v)
-  std::vector<double> xs, zs;         // all pairs, row after row (sensor_xz)
-  std::vector<uint32_t> row_lengths;  // per profile row: values or pairs
-  bool has_values = false, has_pairs = false;
-  int pair_length = 0;               // numbers in the pair being read
-  std::vector<size_t> pose_lengths;  // per pose row
-};
-
-class ScansSax : public nlohmann::json_sax<json> {
+// Results in the ScansContent base (io/scans_content.h).
+class ScansSax : public nlohmann::json_sax<json>, public ScansContent {
  public:
   explicit ScansSax(std::string name) : name_(std::move(name)) {}
 
-  // Results.
-  std::string format;
-  bool has_format = false, has_image = false, has_scans = false, has_width = false;
-  std::string pose_convention = "xyz_fixed_deg";
-  std::string points = "image_v";
-  long long width = 0, height = 0;
-  std::vector<ScanBuild> scans;
   // First error (set once; parsing stops).
   std::unique_ptr<InputError> error;
 
@@ -400,8 +382,8 @@ void CheckPoseUnits(double max_position, double max_angle, const std::string& na
   if (!defect.empty()) throw InputError(name, "scans[*].poses", defect);
 }
 
-ScanSet Finish(ScansSax& sax, const std::string& name) {
-  if (sax.error) throw *sax.error;
+// The checks of what either reader took from the file (io/scans_content.h), and the ScanSet.
+ScanSet Finish(ScansContent& sax, const std::string& name) {
   if (!sax.has_format) throw InputError(name, "format", "missing (expected \"lpcal-scans/1\")");
   if (sax.format != kScansFormat) {
     throw InputError(name, "format",
@@ -562,20 +544,49 @@ void AppendDouble(std::string* s, double v, int precision) {
 
 }  // namespace
 
+namespace {
+
+ScanSet ParseWithSax(const char* begin, const char* end, const std::string& name) {
+  ScansSax sax(name);
+  json::sax_parse(begin, end, &sax);
+  if (sax.error) throw *sax.error;
+  return Finish(sax, name);
+}
+
+// The fast reader, and where it refuses (io/scans_simdjson.h) the SAX reader: its result or
+// its message.
+ScanSet ParseText(const FileText& text, const std::string& name) {
+  {
+    ScansContent content;
+    if (ParseScansFast(text.data(), text.size(), &content)) return Finish(content, name);
+  }
+  return ParseWithSax(text.data(), text.data() + text.size(), name);
+}
+
+}  // namespace
+
 ScanSet ReadScans(const std::string& path) {
   RefuseFolder(path);
+  FileText text;
+  if (text.Read(path, kScansTextPadding)) return ParseText(text, path);
+  // Not a regular file (a pipe, a device): streamed through the SAX reader.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f)
     throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");
   ScansSax sax(path);
   json::sax_parse(f.get(), &sax);
+  if (sax.error) throw *sax.error;
   return Finish(sax, path);
 }
 
 ScanSet ParseScans(const std::string& text, const std::string& name) {
-  ScansSax sax(name);
-  json::sax_parse(text, &sax);
-  return Finish(sax, name);
+  FileText padded;
+  padded.Assign(text, kScansTextPadding);
+  return ParseText(padded, name);
+}
+
+ScanSet ParseScansSax(const std::string& text, const std::string& name) {
+  return ParseWithSax(text.data(), text.data() + text.size(), name);
 }
 
 std::vector<PoseReading> OtherPoseReadings(const ScanSet& scans) {

@@ -1,8 +1,12 @@
 // Reader and writer of `lpcal-scans/1` (docs/formats.md).
 //
-// The reader streams the file through nlohmann::json's SAX interface straight into the
-// ScanSet (no document tree), so a 4 M-point file needs little more memory than its points.
-// Every defect is an InputError naming the file, the scan (index and id), the row and
+// The reader takes the whole file into memory and walks it with simdjson's On-Demand parser
+// (io/scans_simdjson.h: 0.2 s for the 47 MB of a full-density calibration, against 0.66 s
+// for nlohmann's SAX reader, docs/benchmarks.md "Reading"); a file that reader refuses (any
+// defect, and the few forms it does not read exactly as the SAX reader does) is read again by
+// nlohmann::json's SAX interface, which gives its result or its message. Neither builds a
+// document tree: memory is the file's bytes and its points. A pipe is streamed through the SAX
+// reader. Every defect is an InputError naming the file, the scan (index and id), the row and
 // column or JSON key, and what is wrong; nothing is skipped silently.
 #ifndef LPCAL_IO_SCANS_IO_H_
 #define LPCAL_IO_SCANS_IO_H_
@@ -21,6 +25,8 @@ constexpr const char* kScansFormat = "lpcal-scans/1";
 ScanSet ReadScans(const std::string& path);
 // `name` is used in messages only.
 ScanSet ParseScans(const std::string& text, const std::string& name);
+// nlohmann's SAX reader alone: the reference the fast reader is held to (test/fuzz/fuzz_scans.cc).
+ScanSet ParseScansSax(const std::string& text, const std::string& name);
 
 // The robot poses of `scans` as each other convention with as many numbers per pose reads
 // the numbers the file gave (Scan::pose_numbers): only readings whose rotations differ from

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git clang-format
   libceres-dev libeigen3-dev libgoogle-glog-dev libgflags-dev
-  nlohmann-json3-dev googletest libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
+  nlohmann-json3-dev libsimdjson-dev googletest libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   clang libclang-rt-14-dev chromium
 )
 

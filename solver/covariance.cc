@@ -112,9 +112,10 @@ std::vector<int> StructuralColumns(bool sensor_xz) {
 // K = q + 3 + 1, the rows of a profile's accepted points
 //   M = [J_q | L | r]   (L_i = l_i x g_i, the rotation part of eta_i; r_i the residual)
 //   W = diag(s_i) [J_q | L]   (points with a finite scale; else a zero row)
-// give, through M^T M and W^T W (their triangular factors by Householder QR, stacked over
-// the profiles: the scan's R_M with R_M^T R_M = sum M^T M, and R_W; Eigen's QR of a 650 x 28
-// block runs ~4x faster here than its product M^T M), every sum of the
+// give, through M^T M (its triangular factor by Householder QR, stacked over the profiles:
+// the scan's R_M with R_M^T R_M = sum M^T M) and W^T W (summed: its rank update, 27 us for
+// a 650 x 21 block against the QR's 70 us, measured; only products H^+ H_s H^+ read it, no
+// rank is judged on it, so its square root is not needed), every sum of the
 // header: J^T J, J^T eta (eta_i = [g_i, L_i], g_i = -J_i over (X_BR, Y_BR, Z_BR)), eta^T eta,
 // J^T r; sum s^2 J^T J and sum s^2 eta eta^T; and per profile J^T G_j = -(J^T J)_(:, xyz),
 // G_j^T G_j = (J^T J)_(xyz, xyz). R of J is R_M's leading q x q block (QR's first columns
@@ -139,7 +140,8 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   ProfileEvaluation pe;
   const std::vector<double>& r = pe.r;
   const std::vector<double>& scales = pe.scales;
-  Eigen::MatrixXd M, W, Rm = Eigen::MatrixXd::Zero(K, K), Rw = Eigen::MatrixXd::Zero(K - 1, K - 1);
+  Eigen::MatrixXd M, W, Rm = Eigen::MatrixXd::Zero(K, K);
+  Eigen::MatrixXd WtW_lower = Eigen::MatrixXd::Zero(K - 1, K - 1);  // sum W^T W, lower half
   Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(q, q);
   const bool detection = form == ResidualForm::kDetection;
   const Eigen::MatrixXd Keta = ProfileEta(xyz, q);  // [J_q | L] -> eta
@@ -250,11 +252,11 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       info.arm_trace += (Ej * A * A.transpose()).trace();
     }
     AppendRows(Rp, &Rm);
-    AppendRows(W.topRows(rows), &Rw);
+    WtW_lower.selfadjointView<Eigen::Lower>().rankUpdate(W.topRows(rows).transpose());
   }
   // Back to the header's layout: eta = [g, L] with g = -J_xyz.
   const Eigen::MatrixXd MtM = Rm.transpose() * Rm;
-  const Eigen::MatrixXd WtW = Rw.transpose() * Rw;
+  const Eigen::MatrixXd WtW = WtW_lower.selfadjointView<Eigen::Lower>();
   if (arm) {
     info.arm_D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
     info.arm_noise = Eigen::MatrixXd::Zero(P, P);

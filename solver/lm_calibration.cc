@@ -269,6 +269,7 @@ PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& optio
   CHECK_EQ(e_slopes.size(), e.size());
   const double tau = ResidualFloor(e, e_slopes, noise.sigma_v);
   std::vector<double> magnitude;
+  magnitude.reserve(slopes.size());
   for (double s : slopes) {
     if (std::isfinite(s)) magnitude.push_back(std::abs(s));
   }

@@ -17,6 +17,27 @@ Observations BuildObservations(const ScanSet& scans, const ClipOptions& clip,
   obs.sensor_xz = scans.SensorXz();
   const int W = scans.width;
   const int u_begin = clip.left_columns, u_end = W - clip.right_columns;
+  // Room for every point first (an upper bound: image_v's undetected columns are not kept):
+  // grown by doubling, the arrays would touch twice their memory in fresh pages.
+  size_t bound = 0, profiles = 0;
+  for (const Scan& scan : scans.scans) {
+    const int n = static_cast<int>(scan.NumProfiles());
+    for (int i = clip.first_profiles; i < n - clip.last_profiles; i += reduction.dM) {
+      const long columns = obs.sensor_xz
+                               ? static_cast<long>(scan.point_begin[i + 1]) - scan.point_begin[i] -
+                                     clip.left_columns - clip.right_columns
+                               : u_end - u_begin;
+      bound += columns > 0 ? static_cast<size_t>((columns + reduction.dN - 1) / reduction.dN) : 0;
+      ++profiles;
+    }
+  }
+  obs.v.reserve(bound);
+  if (obs.sensor_xz) {
+    obs.x.reserve(bound);
+  } else {
+    obs.u.reserve(bound);
+  }
+  obs.profiles.reserve(profiles);
   for (size_t s = 0; s < scans.scans.size(); ++s) {
     const Scan& scan = scans.scans[s];
     const int n = static_cast<int>(scan.NumProfiles());

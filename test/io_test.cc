@@ -14,10 +14,12 @@
 #include "io/pose_convention.h"
 #include "io/result_io.h"
 #include "io/scans_io.h"
+#include "io/scans_simdjson.h"
 #include "io/sha256.h"
 #include "io/verify_html.h"
 #include "io/verify_io.h"
 #include "model/simulator.h"
+#include "test/same_scan_set.h"
 
 namespace lpcal {
 namespace {
@@ -94,6 +96,12 @@ class ScansDefectTest : public ::testing::TestWithParam<Defect> {};
 
 TEST_P(ScansDefectTest, ClearMessage) {
   const Defect& d = GetParam();
+  std::string sax_message;  // the SAX reader's alone: the message of the reader in use too
+  try {
+    ParseScansSax(d.text, "bad.json");
+  } catch (const InputError& e) {
+    sax_message = e.what();
+  }
   try {
     ParseScans(d.text, "bad.json");
     FAIL() << "no error for " << d.name;
@@ -101,6 +109,7 @@ TEST_P(ScansDefectTest, ClearMessage) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
     EXPECT_NE(msg.find(d.expected), std::string::npos) << d.name << ": " << msg;
+    EXPECT_EQ(msg, sax_message) << d.name;
   }
 }
 
@@ -187,6 +196,103 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 #undef HEAD
+
+// The fast reader (io/scans_simdjson.h) against nlohmann's SAX reader on one text: whether
+// it reads the text itself, and that the reader in use (ParseScans) gives the SAX reader's
+// set to the bit, or its message.
+bool FastReads(const std::string& text) {
+  const std::string padded = text + std::string(kScansTextPadding, '\0');
+  ScansContent content;
+  return ParseScansFast(padded.data(), text.size(), &content);
+}
+
+void ExpectSaxResult(const std::string& text) {
+  std::string sax_error, error;
+  ScanSet sax, in_use;
+  try {
+    sax = ParseScansSax(text, "t.json");
+  } catch (const InputError& e) {
+    sax_error = e.what();
+  }
+  try {
+    in_use = ParseScans(text, "t.json");
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_EQ(error, sax_error) << text;
+  if (sax_error.empty()) {
+    EXPECT_EQ(ScanSetDifference(in_use, sax), "") << text;
+  }
+}
+
+TEST(ScansIoTest, FastReaderReadsTheSimulatorsFiles) {
+  // Both point forms as lpcal writes them, with an id, poses of every sign and NaN rows.
+  SimulationOptions options = PresetOptions("detection-only");  // theta = 0: sensor_xz too
+  options.profiles_per_scan = 3;
+  options.seed = 7;
+  const SimulationOutput simulated = Simulate(options);
+  const ScanSet xz = SensorFrameScans(simulated.scans, options.truth, 0.0, 0.0);
+  for (const ScanSet& set : {simulated.scans, xz, SmallScans()}) {
+    const std::string text = ToText(set);
+    EXPECT_TRUE(FastReads(text));
+    ExpectSaxResult(text);
+  }
+}
+
+TEST(ScansIoTest, FastReaderLeavesWhatItCannotReadAlikeToTheSaxReader) {
+  const std::string head = R"({"format": "lpcal-scans/1", "image": {"width": 3}, )";
+  const std::string pose = R"([[500,0,300,0,0,0]])";
+  auto scans = [&](const std::string& row) {
+    return head + R"("scans": [{"id": "a", "poses": )" + pose + R"(, "profiles": [)" + row + "]}]}";
+  };
+  // Read by the fast reader, the same as the SAX reader: integers and exponents, long decimals
+  // (both round correctly), a value under an unknown key with every kind of JSON value.
+  for (const std::string& text :
+       {scans("[1, 2, 3]"), scans("[1E0, 2.5e-1, 0.125]"), scans("[1, null, 3]"),
+        scans("[0, 0.0, 2]"),
+        scans("[1, [2, 3], 3]"),  // a pair in image_v: both keep it, the one check refuses it
+        scans("[-1.2345678901234567e-05, 0.12345678901234567, 2]"),  // 17 digits
+        head +
+            R"("extra": {"a": [true, false, null, -1.5, "s", {}], "a": 1}, "scans": [{"poses": )" +
+            pose + R"(, "profiles": [[1, 2, 3]]}]})"}) {
+    EXPECT_TRUE(FastReads(text)) << text;
+    ExpectSaxResult(text);
+  }
+  // Left to the SAX reader (the header's list): its result or its message.
+  for (const std::string& text :
+       {scans("[-0, 1, 2]"),                                    // SAX: the integer 0
+        scans("[-0.0, 1, 2]"),                                  // SAX: -0.0
+        scans("[1e400, 1, 2]"),                                 // not finite
+        scans("[1, 2, 3]") + " x",                              // text after the object
+        scans("[1, 2, 3]") + scans("[1, 2, 3]"),                // two objects
+        scans("[0.1000000000000000055511151231257827, 1, 2]"),  // 34 digits (FewDigits)
+        scans("[0.95000000000000000000, 1, 2]"),
+        head + R"("scans": [{"id": "\u0061", "poses": )" + pose + R"(, "profiles": [[1,2,3]]}]})",
+        head + R"("scans": [{"id": "a", "id": "b", "poses": )" + pose +
+            R"(, "profiles": [[1,2,3]]}]})",            // a key twice
+        scans("[1, [2], 3]"),                           // a short pair
+        scans("[1, true, 3]"), scans("[1, \"2\", 3]"),  // not a number
+        scans("[1, 2, 3"),                              // truncated
+        head + R"("extra": )" + std::string(70, '[') + std::string(70, ']') +
+            R"(, "scans": [{"poses": )" + pose + R"(, "profiles": [[1, 2, 3]]}]})"}) {
+    EXPECT_FALSE(FastReads(text)) << text;
+    ExpectSaxResult(text);
+  }
+  // Either reader, the SAX reader's result: numbers at the ends of the double's range.
+  for (const std::string& row : {"[1e-400, 1, 2]", "[2.2250738585072011e-308, 1, 2]",
+                                 "[4.9e-324, 1, 2]", "[1.7976931348623159e308, 1, 2]",
+                                 "[18446744073709551616, 1, 2]", "[9007199254740993, 1, 2]"}) {
+    ExpectSaxResult(scans(row));
+  }
+  // The SAX reader reads "-0" as the integer 0: the set holds +0, as it always did.
+  const ScanSet zero = ParseScans(scans("[-0, 1, 2]"), "t.json");
+  EXPECT_FALSE(std::signbit(zero.scans[0].v[0]));
+  // The decimal of the double nearest 0.1, to 34 digits, reads as that double (simdjson 3.0's
+  // On-Demand reads 4.1e-16: left to the SAX reader).
+  const ScanSet tenth = ParseScans(scans("[0.1000000000000000055511151231257827, 1, 2]"), "t.json");
+  EXPECT_EQ(tenth.scans[0].v[0], 0.1);
+  EXPECT_EQ(ParseScans(scans("[0.95000000000000000000, 1, 2]"), "t.json").scans[0].v[0], 0.95);
+}
 
 TEST(ScansIoTest, MissingFileNamesIt) {
   try {

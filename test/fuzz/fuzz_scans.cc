@@ -3,7 +3,9 @@
 // Property: any byte string either parses into a ScanSet or throws InputError; nothing else
 // (no crash, no other exception, no sanitizer report). A set that parses is written back and
 // read again, and must come back the same: ids, poses and detections exactly, v to the
-// writer's 6 decimals (docs/formats.md).
+// writer's 6 decimals (docs/formats.md). And the reader in use (simdjson's, io/scans_simdjson.h,
+// with nlohmann's SAX reader where it refuses) agrees with the SAX reader alone: the same
+// message, or the same set to the bit.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +15,7 @@
 
 #include "io/input_error.h"
 #include "io/scans_io.h"
+#include "test/same_scan_set.h"
 
 namespace {
 
@@ -52,12 +55,21 @@ bool Same(const lpcal::ScanSet& a, const lpcal::ScanSet& b) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  lpcal::ScanSet scans;
+  lpcal::ScanSet scans, sax;
+  std::string error, sax_error;
+  try {
+    sax = lpcal::ParseScansSax(text, "fuzz.json");
+  } catch (const lpcal::InputError& e) {
+    sax_error = e.what();
+  }
   try {
     scans = lpcal::ParseScans(text, "fuzz.json");
-  } catch (const lpcal::InputError&) {
-    return 0;  // a clear message: the expected outcome for almost every input
+  } catch (const lpcal::InputError& e) {
+    error = e.what();
   }
+  if (error != sax_error) std::abort();  // the readers differ on what is wrong
+  if (!error.empty()) return 0;  // a clear message: the expected outcome for almost every input
+  if (!lpcal::ScanSetDifference(scans, sax).empty()) std::abort();  // they read it differently
   std::ostringstream out;
   lpcal::WriteScans(scans, out);
   const lpcal::ScanSet again = lpcal::ParseScans(out.str(), "rewritten.json");
