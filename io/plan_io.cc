@@ -33,6 +33,8 @@ PlanRecord RecordOfPlan(const ScanSet& scans, const PlanPrediction& prediction,
     if (c.undetermined[a]) p.undetermined.push_back(ParamName(c.params[a]));
   }
   p.sigma_v_px = prediction.sigma_v_px;
+  p.robot_model = options.uncertainty.robot_model;
+  p.arm_errors = options.uncertainty.arm_errors;
   p.u_robot_mm = options.uncertainty.u_robot_mm;
   p.u_robot_deg = options.uncertainty.u_robot_deg;
   p.u_jitter_mm = options.uncertainty.u_jitter_mm;
@@ -67,12 +69,19 @@ void WritePlanFile(const PlanRecord& plan, const std::string& path) {
              {"predicted_std_independent", ParamNumbersJson(plan.predicted_std_independent, free)},
              {"undetermined", plan.undetermined},
              {"sigma_v_px", plan.sigma_v_px},
+             {"robot_model", ToString(plan.robot_model)},
              {"u_robot_mm", plan.u_robot_mm},
              {"u_robot_deg", plan.u_robot_deg},
              {"u_jitter_mm", plan.u_jitter_mm},
              {"expected_dev_mm", plan.expected_dev_mm},
              {"points", plan.points},
              {"warnings", plan.warnings}};
+  if (plan.robot_model == RobotErrorModel::kArm) {  // as in a result's uncertainty
+    j["u_joint_offset_deg"] = plan.arm_errors.joint_offset_deg;
+    j["u_link_mm"] = plan.arm_errors.link_mm;
+    j["u_twist_deg"] = plan.arm_errors.twist_deg;
+    j["u_joint_noise_deg"] = plan.arm_errors.joint_noise_deg;
+  }
   WriteJsonFile(j, path);
 }
 
@@ -120,6 +129,13 @@ PlanRecord ReadPlanFile(const std::string& path) {
     if (const ojson* v = JsonReader::Find(j, key)) *out = r.NumberOrNull(*v, key);
   };
   number("sigma_v_px", &p.sigma_v_px);
+  if (const ojson* v = JsonReader::Find(j, "robot_model")) {
+    p.robot_model = r.Choice(*v, "robot_model", RobotErrorModel::kRigidPerScan);
+  }
+  number("u_joint_offset_deg", &p.arm_errors.joint_offset_deg);
+  number("u_link_mm", &p.arm_errors.link_mm);
+  number("u_twist_deg", &p.arm_errors.twist_deg);
+  number("u_joint_noise_deg", &p.arm_errors.joint_noise_deg);
   number("u_robot_mm", &p.u_robot_mm);
   number("u_robot_deg", &p.u_robot_deg);
   number("u_jitter_mm", &p.u_jitter_mm);

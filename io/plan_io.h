@@ -24,6 +24,9 @@ struct PlanRecord {
   ParamVector predicted_std{}, predicted_std_robot{}, predicted_std_independent{};
   std::vector<std::string> undetermined;
   double sigma_v_px = 0.0;
+  // The robot's error the prediction took (solver/covariance.h): "arm" with its stated errors.
+  RobotErrorModel robot_model = RobotErrorModel::kRigidPerScan;
+  ArmErrors arm_errors;
   double u_robot_mm = 0.0, u_robot_deg = 0.0, u_jitter_mm = 0.0;
   double expected_dev_mm = 0.0;
   size_t points = 0;

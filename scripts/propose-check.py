@@ -8,8 +8,13 @@ simulations of each plan (lpcal simulate --preset PRESET --plan, new noise and r
 per seed) calibrated from Table A1's start. Prints, per criterion parameter, each plan's
 predicted std and the spread of its calibrations, and the two ratios proposed / paper (the
 spread of RUNS runs is itself uncertain by ~1/sqrt(2 RUNS): 16 % at 20).
-Usage: scripts/propose-check.py [preset] [runs] [profiles]   (default paper 20 53: 11 min measured, with
-other work running)
+ROBOT_MODEL "arm" predicts and proposes both plans with the arm model of the robot's error
+(uncertainty.robot_model "arm", the rigid terms 0; solver/covariance.h) — with the preset
+arm, whose every seed is a new cell (joint offsets, links, twists), the spread is that of the
+true geometry over cells, what that model's std is of.
+SCANS: the plans' scans (the paper's first SCANS against --propose SCANS).
+Usage: scripts/propose-check.py [preset] [runs] [profiles] [robot_model] [scans]
+  (default paper 20 53 rigid_per_scan 15: 11 min measured, with other work running)
 """
 import json
 import math
@@ -22,7 +27,10 @@ lpcal = os.path.join(root, os.environ.get("BUILD_DIR", "build"), "tools", "lpcal
 preset = sys.argv[1] if len(sys.argv) > 1 else "paper"
 runs = int(sys.argv[2]) if len(sys.argv) > 2 else 20
 profiles = sys.argv[3] if len(sys.argv) > 3 else "53"
-out = os.path.join(root, "out", "propose-check", "%s-p%s" % (preset, profiles))
+robot_model = sys.argv[4] if len(sys.argv) > 4 else "rigid_per_scan"
+scans = sys.argv[5] if len(sys.argv) > 5 else "15"
+out = os.path.join(root, "out", "propose-check",
+                   "%s-p%s-%s-s%s" % (preset, profiles, robot_model, scans))
 os.makedirs(out, exist_ok=True)
 
 
@@ -40,10 +48,16 @@ truth = json.load(open(out + "/paper/truth.json"))["parameters"]
 for name, p in config["parameters"].items():
     if isinstance(p, dict) and name in truth:
         p["value"] = truth[name]["value"]
+if robot_model == "arm":
+    config.setdefault("uncertainty", {}).update(
+        {"robot_model": "arm", "u_robot_mm": 0.0, "u_robot_deg": 0.0, "u_jitter_mm": 0.0})
 json.dump(config, open(out + "/nominal.json", "w"), indent=1)
-run(["plan", "--scans", out + "/paper/scans.json", "--config", out + "/nominal.json", "--out",
-     out + "/paper-plan.json"])
-run(["plan", "--config", out + "/nominal.json", "--propose", "15", "--profiles", profiles,
+paper_scans = json.load(open(out + "/paper/scans.json"))
+paper_scans["scans"] = paper_scans["scans"][:int(scans)]
+json.dump(paper_scans, open(out + "/paper/scans-first.json", "w"))
+run(["plan", "--scans", out + "/paper/scans-first.json", "--config", out + "/nominal.json",
+     "--out", out + "/paper-plan.json"])
+run(["plan", "--config", out + "/nominal.json", "--propose", scans, "--profiles", profiles,
      "--out", out + "/proposed-plan.json"])
 criterion = ["f", "L", "alpha", "X_SZ", "Y_SZ", "Z_SZ", "RX_SZ", "RY_SZ", "RZ_SZ"]
 spread, predicted = {}, {}
@@ -67,7 +81,8 @@ for plan in ["paper", "proposed"]:
         v = values[k]
         m = sum(v) / len(v)
         spread[plan][k] = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
-print("preset %s, %s profiles a scan, %d calibrations of each plan" % (preset, profiles, runs))
+print("preset %s, %s scans of %s profiles, %d calibrations of each plan, robot model %s" % (
+    preset, scans, profiles, runs, robot_model))
 print("%-6s %12s %12s %12s %12s %10s %10s" % ("param", "paper pred", "paper spread",
                                              "prop. pred", "prop. spread", "pred ratio",
                                              "spread ratio"))

@@ -20,14 +20,18 @@ constexpr int P = kNumParams;
 
 // A scan's share of a plan's information sums (solver/covariance.h), scaled to the plan's
 // profiles (the header); a plan's sums are its scans' added.
+// Under the arm model (robot_model "arm") the sandwich's middle is B + D D^T with D the sum
+// over every scan of C_j A_kappa,j (solver/covariance.h): B and D add over scans, D D^T does
+// not, so D is kept apart and squared for the plan (PlanStd).
 struct Contribution {
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P), Hs = Eigen::MatrixXd::Zero(P, P),
-                  B = Eigen::MatrixXd::Zero(P, P);
+                  B = Eigen::MatrixXd::Zero(P, P), D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
   double sum_s2 = 0.0, trace_robot = 0.0, points = 0.0;
   void Add(const Contribution& c, double sign) {
     H += sign * c.H;
     Hs += sign * c.Hs;
     B += sign * c.B;
+    D += sign * c.D;
     sum_s2 += sign * c.sum_s2;
     trace_robot += sign * c.trace_robot;
     points += sign * c.points;
@@ -36,7 +40,8 @@ struct Contribution {
 
 struct CandidateSums {
   ScanPlanEntry entry;
-  size_t points = 0;  // on the plate at candidate_profiles profiles
+  size_t points = 0;         // on the plate at candidate_profiles profiles
+  bool unreachable = false;  // the arm model's kinematics does not reach its poses
   Contribution share;
 };
 
@@ -65,13 +70,25 @@ CandidateSums EvaluateCandidate(const CalibrationOptions& config, const Proposal
   const InformationSums s =
       AccumulateInformation(obs, config.values, config.plate, surface, PointLoss::Squared(),
                             config.lm.final_stage_residual, config.uncertainty, 1);
+  if (!s.arm_unreachable.empty()) {
+    c.unreachable = true;
+    return c;
+  }
   CHECK_EQ(s.scans.size(), 1u);
-  // B = C U C^T + u_j^2 Jit: the rigid part grows with rho^2, the jitter's with rho.
+  // B = C U C^T + u_j^2 Jit (+ the arm's joint noise + D D^T): the rigid part grows with
+  // rho^2, the per-profile parts (jitter, joint noise) and D with rho (D D^T with rho^2).
   const double uj2 = config.uncertainty.u_jitter_mm * config.uncertainty.u_jitter_mm;
-  const Eigen::MatrixXd jitter = uj2 * s.scans[0].Jit;
+  const ScanInformation& scan = s.scans[0];
+  Eigen::MatrixXd per_profile = uj2 * scan.Jit;
+  Eigen::MatrixXd rigid = s.B - per_profile;
+  if (scan.arm_D.size() > 0) {
+    per_profile += scan.arm_noise;
+    rigid -= scan.arm_noise + scan.arm_D * scan.arm_D.transpose();
+    c.share.D = rho * scan.arm_D;
+  }
   c.share.H = rho * s.H;
   c.share.Hs = rho * s.Hs;
-  c.share.B = rho * rho * (s.B - jitter) + rho * jitter;
+  c.share.B = rho * rho * rigid + rho * per_profile;
   c.share.sum_s2 = rho * s.sum_s2;
   c.share.trace_robot = rho * s.trace_robot;
   c.share.points = rho * static_cast<double>(s.points);
@@ -83,7 +100,7 @@ ParamVector PlanStd(const Contribution& plan, const CalibrationOptions& config, 
   InformationSums sums;
   sums.H = plan.H;
   sums.Hs = plan.Hs;
-  sums.B = plan.B;
+  sums.B = plan.B + plan.D * plan.D.transpose();
   sums.sum_s2 = plan.sum_s2;
   sums.trace_robot = plan.trace_robot;
   sums.points = static_cast<size_t>(plan.points);
@@ -162,15 +179,6 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
     out.warnings.push_back("invalid options: " + e);
     return out;
   }
-  if (config.uncertainty.robot_model == RobotErrorModel::kArm) {
-    // The exchange adds candidates' sums scan by scan; the arm's cell error is shared by every
-    // scan (solver/covariance.h: D D^T over all of them), which such sums cannot hold.
-    out.warnings.push_back(
-        "uncertainty.robot_model \"arm\": the proposal adds each scan's share apart, which the "
-        "arm's error shared by every scan does not allow; propose with \"rigid_per_scan\" "
-        "and predict the proposed plan with \"arm\" (lpcal plan --scans)");
-    return out;
-  }
   out.criterion = o.criterion;
   if (out.criterion.empty()) {
     for (int i : {static_cast<int>(kF), static_cast<int>(kL), static_cast<int>(kAlpha)})
@@ -237,7 +245,8 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
   std::vector<const CandidateSums*> kept;
   for (size_t k = 0; k < all.size(); ++k) {
     const CandidateSums& c = all[k];
-    if (!twin[k] && c.points > 0 &&
+    if (c.unreachable) ++out.unreachable;
+    if (!twin[k] && !c.unreachable && c.points > 0 &&
         static_cast<double>(c.points) >= o.min_points_share * level[c.entry.standoff_mm])
       kept.push_back(&c);
   }
@@ -247,6 +256,14 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
   Contribution total;
   for (int k = 0; k < o.scans; ++k) {
     plan.push_back(&all[first_paper + k % paper.size()]);
+    if (plan.back()->unreachable) {
+      out.warnings.push_back(
+          "the arm model (uncertainty.arm) does not reach the paper plan's scan " +
+          plan.back()->entry.id +
+          " at this cell: no target to compare with (uncertainty.arm.dh, "
+          "branch_deg)");
+      return out;
+    }
     total.Add(plan.back()->share, 1.0);
   }
   const ParamVector target = PlanStd(total, config, o.sigma_v_px);
@@ -288,6 +305,7 @@ ProposedPlan ProposePlan(const CalibrationOptions& requested, const ProposalOpti
     }
     if (!changed) break;
   }
+  out.searched_std = PlanStd(total, config, o.sigma_v_px);
   // Ids unique: a repeated scan gets _2, _3, ...
   for (size_t k = 0; k < plan.size(); ++k) {
     ScanPlanEntry e = plan[k]->entry;

@@ -23,6 +23,14 @@
 // the exact prediction of the chosen plan came out 1.52 x the paper plan's in RZ_SZ against
 // the limit 1.2 (1.196 at 53, exact).
 //
+// The arm model (uncertainty.robot_model "arm", solver/covariance.h). Its cell error is shared
+// by every scan: the middle term D D^T, D = sum over the plan's scans of each scan's D_k. A
+// candidate keeps its D_k apart from the sums that add (scaled by rho, as the per-profile
+// parts: a scan's D sums its profiles'), and a plan's middle term is then its scans' B_k
+// added plus (sum D_k)(sum D_k)^T: exact, as for one accumulation over all the plan's scans
+// (plan_proposal_test). A candidate the arm's kinematics cannot reach from its branch is left
+// out (counted in `unreachable`).
+//
 // Search. From the paper's plan (its first N scans, repeated beyond 15), Fedorov exchange:
 // each scan in turn replaced by the candidate that lowers the criterion most (a scan may be
 // repeated), until a sweep changes nothing or `max_sweeps`. Deterministic (no random choice).
@@ -62,10 +70,12 @@ struct ProposedPlan {
   SimulationOutput scans;             // the proposed scans ray-traced at the nominal cell
   PlanPrediction prediction;          // of the proposed plan
   PlanPrediction paper;               // of the paper's plan (its first N scans, ...)
+  ParamVector searched_std{};         // of the proposed plan from its scans' sums (the search's)
   std::vector<int> criterion;         // the parameters judged
   double geometric_mean_ratio = 0.0;  // of std / the paper's, over the criterion
   double max_ratio = 0.0;
-  size_t candidates = 0;  // kept after the field-of-view check
+  size_t candidates = 0;   // kept after the field-of-view check
+  size_t unreachable = 0;  // candidates the arm model cannot reach (robot_model "arm")
   int sweeps = 0;
   std::vector<std::string> warnings;
 };

@@ -357,16 +357,15 @@ expect_exit 0 "calibrate arm out of reach" "$LPCAL" calibrate --scans "$WORK/sca
   --config "$WORK/arm-short.json" --out "$WORK/result-arm-short.json"
 grep -q 'does not reach the recorded pose of scan 0, profile' "$WORK/result-arm-short.json" ||
   fail "unreachable arm not named"
-# verify and plan --propose take the robot's error per scan: an arm calibration is refused
-# (exit 2, saying what to give instead), nothing written.
+# verify takes the robot's error per scan: an arm calibration is refused (exit 2, saying what
+# to give instead), nothing written. plan --propose holds the arm's shared error.
 expect_exit 2 "verify arm" "$LPCAL" verify --scans "$WORK/scans.json" \
   --calibration "$WORK/result-arm.json" --out "$WORK/verify-arm.json"
 expect_msg "verify's tests take the robot's error as one rigid error per scan" "verify arm"
 [ ! -e "$WORK/verify-arm.json" ] || fail "refused verify wrote a file"
-expect_exit 2 "plan propose arm" "$LPCAL" plan --propose 4 --profiles 5 --config "$WORK/arm.json" \
+expect_exit 0 "plan propose arm" "$LPCAL" plan --propose 4 --profiles 5 --config "$WORK/arm.json" \
   --out "$WORK/plan-arm.json"
-expect_msg 'propose with "rigid_per_scan"' "plan propose arm"
-[ ! -e "$WORK/plan-arm.json" ] || fail "refused plan wrote a file"
+grep -q '"robot_model": "arm"' "$WORK/plan-arm.json" || fail "plan propose arm: arm not recorded"
 expect_exit 0 "plan arm" "$LPCAL" plan --scans "$WORK/scans.json" --config "$WORK/arm.json" \
   --out "$WORK/plan-arm-scans.json"  # the prediction of given scans holds the arm's term
 

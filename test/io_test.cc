@@ -279,9 +279,9 @@ TEST(ScansIoTest, FastReaderLeavesWhatItCannotReadAlikeToTheSaxReader) {
     ExpectSaxResult(text);
   }
   // Either reader, the SAX reader's result: numbers at the ends of the double's range.
-  for (const std::string& row : {"[1e-400, 1, 2]", "[2.2250738585072011e-308, 1, 2]",
-                                 "[4.9e-324, 1, 2]", "[1.7976931348623159e308, 1, 2]",
-                                 "[18446744073709551616, 1, 2]", "[9007199254740993, 1, 2]"}) {
+  for (const char* row : {"[1e-400, 1, 2]", "[2.2250738585072011e-308, 1, 2]", "[4.9e-324, 1, 2]",
+                          "[1.7976931348623159e308, 1, 2]", "[18446744073709551616, 1, 2]",
+                          "[9007199254740993, 1, 2]"}) {
     ExpectSaxResult(scans(row));
   }
   // The SAX reader reads "-0" as the integer 0: the set holds +0, as it always did.
@@ -644,6 +644,8 @@ TEST(PlanIoTest, WritesAndReadsBack) {
   p.sigma_v_px = 0.1;
   p.expected_dev_mm = 0.127;
   p.warnings = {"w"};
+  p.robot_model = RobotErrorModel::kArm;
+  p.arm_errors.link_mm = 0.05;
   const std::string path = testing::TempDir() + "/plan_test.json";
   WritePlanFile(p, path);
   const PlanRecord back = ReadPlanFile(path);
@@ -659,6 +661,8 @@ TEST(PlanIoTest, WritesAndReadsBack) {
   EXPECT_TRUE(std::isnan(back.predicted_std[kL]));      // not free: not written
   EXPECT_EQ(back.expected_dev_mm, 0.127);
   EXPECT_EQ(back.warnings, p.warnings);
+  EXPECT_EQ(back.robot_model, RobotErrorModel::kArm);
+  EXPECT_EQ(back.arm_errors.link_mm, 0.05);
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"theta\": null"), std::string::npos);

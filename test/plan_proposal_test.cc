@@ -85,6 +85,37 @@ TEST(PlanProposalTest, APredictionACalibrationConfirms) {
   }
 }
 
+// The arm model (robot_model "arm"): its cell error is shared by every scan, so the search
+// squares the sum of its scans' D_k (solver/plan_proposal.h). The std the search judged the
+// chosen plan by must then be the exact prediction's, from one accumulation over all its
+// scans together (the QR path against the summed sums: agreement to rounding, 1e-6 of the
+// std); a search that squared each scan's D_k apart would miss the cross terms between scans.
+TEST(PlanProposalTest, TheArmsSharedErrorSumsAsOneAccumulation) {
+  SmallProposal s;
+  s.config.uncertainty.robot_model = RobotErrorModel::kArm;
+  const ProposedPlan p = ProposePlan(s.config, s.options);
+  ASSERT_TRUE(p.computed) << (p.warnings.empty() ? "" : p.warnings[0]);
+  int compared = 0;
+  for (int i = 0; i < kNumParams; ++i) {
+    const double exact = p.prediction.covariance.Std(i);
+    if (!std::isfinite(exact)) continue;
+    EXPECT_NEAR(p.searched_std[i], exact, 1e-6 * exact) << ParamName(i);
+    ++compared;
+  }
+  EXPECT_GE(compared, 12);
+  // The shared error matters here: the same plan without it (the rigid per-scan model with
+  // no stated u) predicts a std of RZ_BR several times smaller.
+  CalibrationOptions rigid = s.config;
+  rigid.uncertainty.robot_model = RobotErrorModel::kRigidPerScan;
+  rigid.uncertainty.u_robot_mm = rigid.uncertainty.u_robot_deg = 0.0;
+  rigid.uncertainty.u_jitter_mm = 0.0;
+  const PlanPrediction without = PredictPlan(p.scans.scans, rigid, s.options.sigma_v_px);
+  ASSERT_TRUE(without.computed);
+  std::printf("RZ_BR: arm %.4g deg, detection alone %.4g deg\n", p.prediction.covariance.Std(kRZBR),
+              without.covariance.Std(kRZBR));
+  EXPECT_GT(p.prediction.covariance.Std(kRZBR), 2.0 * without.covariance.Std(kRZBR));
+}
+
 TEST(PlanProposalTest, RefusesBadLimitsAndAutoStarts) {
   SmallProposal s;
   s.options.tilt_max_deg = 60.0;

@@ -79,6 +79,10 @@ int ProposeAPlan(const Args& args, const std::string& out_path) {
   WritePlanFile(record, out_path);
   std::printf("%zu candidate scans (stand-off %.1f-%.1f mm, tilts up to %.1f deg), %d sweeps\n",
               p.candidates, po.standoff_min_mm, po.standoff_max_mm, po.tilt_max_deg, p.sweeps);
+  if (p.unreachable > 0) {
+    std::printf("%zu candidates left out: the arm model (uncertainty.arm) does not reach them\n",
+                p.unreachable);
+  }
   std::printf("%-20s %10s %8s %8s\n", "scan", "stand-off", "rx", "ry");
   for (const ScanPlanEntry& e : p.entries) {
     std::printf("%-20s %10.1f %8.1f %8.1f\n", e.id.c_str(), e.standoff_mm, e.rx_deg, e.ry_deg);
