@@ -1,8 +1,8 @@
 // Reader and writer of `lpcal-scans/1` (docs/formats.md).
 //
 // The reader takes the whole file into memory and walks it with simdjson's On-Demand parser
-// (io/scans_simdjson.h: 0.2 s for the 47 MB of a full-density calibration, against 0.66 s
-// for nlohmann's SAX reader, docs/benchmarks.md "Reading"); a file that reader refuses (any
+// (io/scans_simdjson.h: the 47 MB of a full-density calibration in 0.46 s against the SAX
+// reader's 0.80 s in lpcal bench --single, docs/benchmarks.md "Reading"); a file it refuses (any
 // defect, and the few forms it does not read exactly as the SAX reader does) is read again by
 // nlohmann::json's SAX interface, which gives its result or its message. Neither builds a
 // document tree: memory is the file's bytes and its points. A pipe is streamed through the SAX
