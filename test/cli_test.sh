@@ -366,6 +366,10 @@ expect_msg "verify's tests take the robot's error as one rigid error per scan" "
 expect_exit 0 "plan propose arm" "$LPCAL" plan --propose 4 --profiles 5 --config "$WORK/arm.json" \
   --out "$WORK/plan-arm.json"
 grep -q '"robot_model": "arm"' "$WORK/plan-arm.json" || fail "plan propose arm: arm not recorded"
+expect_exit 2 "plan propose arm out of reach" "$LPCAL" plan --propose 4 --profiles 5 \
+  --config "$WORK/arm-short.json" --out "$WORK/plan-arm-short.json"
+expect_msg "does not reach the paper plan's scan" "plan propose arm out of reach"
+[ ! -e "$WORK/plan-arm-short.json" ] || fail "refused plan wrote a file"
 expect_exit 0 "plan arm" "$LPCAL" plan --scans "$WORK/scans.json" --config "$WORK/arm.json" \
   --out "$WORK/plan-arm-scans.json"  # the prediction of given scans holds the arm's term
 
