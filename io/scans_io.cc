@@ -542,15 +542,16 @@ void AppendDouble(std::string* s, double v, int precision) {
   s->append(buf, r.ptr);
 }
 
-}  // namespace
-
-namespace {
+// The SAX reader's first error, or its content checked.
+ScanSet FinishSax(ScansSax& sax, const std::string& name) {
+  if (sax.error) throw *sax.error;
+  return Finish(sax, name);
+}
 
 ScanSet ParseWithSax(const char* begin, const char* end, const std::string& name) {
   ScansSax sax(name);
   json::sax_parse(begin, end, &sax);
-  if (sax.error) throw *sax.error;
-  return Finish(sax, name);
+  return FinishSax(sax, name);
 }
 
 // The fast reader, and where it refuses (io/scans_simdjson.h) the SAX reader: its result or
@@ -575,8 +576,7 @@ ScanSet ReadScans(const std::string& path) {
     throw InputError(path, "", std::string("cannot be opened (") + std::strerror(errno) + ")");
   ScansSax sax(path);
   json::sax_parse(f.get(), &sax);
-  if (sax.error) throw *sax.error;
-  return Finish(sax, path);
+  return FinishSax(sax, path);
 }
 
 ScanSet ParseScans(const std::string& text, const std::string& name) {

@@ -114,7 +114,7 @@ std::vector<int> StructuralColumns(bool sensor_xz) {
 //   W = diag(s_i) [J_q | L]   (points with a finite scale; else a zero row)
 // give, through M^T M (its triangular factor by Householder QR, stacked over the profiles:
 // the scan's R_M with R_M^T R_M = sum M^T M) and W^T W (summed: its rank update, 27 us for
-// a 650 x 21 block against the QR's 70 us, measured; only products H^+ H_s H^+ read it, no
+// a 650 x 22 block against a QR's 70 us, measured; only products H^+ H_s H^+ read it, no
 // rank is judged on it, so its square root is not needed), every sum of the
 // header: J^T J, J^T eta (eta_i = [g_i, L_i], g_i = -J_i over (X_BR, Y_BR, Z_BR)), eta^T eta,
 // J^T r; sum s^2 J^T J and sum s^2 eta eta^T; and per profile J^T G_j = -(J^T J)_(:, xyz),
