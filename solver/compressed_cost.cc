@@ -3,21 +3,34 @@
 #include <glog/logging.h>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "model/parameters.h"
+#include "solver/triangular_factor.h"
 
 namespace lpcal {
 
 namespace {
 
+// A column of A: its entries at data[i * stride], i = 0 .. n-1.
+struct Source {
+  const double* data;
+  int stride;
+};
+
 // Per-thread work space (Ceres evaluates blocks on its own threads, one block per thread at
-// a time): the inner residuals and Jacobians, A, its column norms and its factor F.
+// a time): the inner residuals and Jacobians (or the twist form's), one row of A, A's column
+// norms and the factor.
 struct Workspace {
-  std::vector<double> r;
+  std::vector<double> r, twist;
   std::vector<std::vector<double>> j;
-  Eigen::MatrixXd a, f;
-  Eigen::VectorXd scale;
+  Eigen::Matrix<double, ProfileCost::kTwistSize, 2 * kPoseSize, Eigen::RowMajor> map;
+  std::vector<Source> sources;
+  std::vector<double> row, inv_norm;
+  Eigen::VectorXd norm;
+  TriangularFactor factor;
 };
 
 Workspace& ThreadWorkspace() {
@@ -29,7 +42,7 @@ Workspace& ThreadWorkspace() {
 
 CompressedCost::CompressedCost(ceres::CostFunction* inner,
                                const std::vector<std::vector<int>>& held)
-    : inner_(inner) {
+    : inner_(inner), profile_(dynamic_cast<const ProfileCost*>(inner)) {
   const std::vector<int32_t>& sizes = inner_->parameter_block_sizes();
   CHECK_EQ(held.size(), sizes.size());
   active_.resize(sizes.size());
@@ -42,13 +55,22 @@ CompressedCost::CompressedCost(ceres::CostFunction* inner,
     m_ += static_cast<int>(active_[b].size());
   }
   *mutable_parameter_block_sizes() = sizes;
-  set_num_residuals(m_ + 1);
+  if (profile_ != nullptr) {
+    CHECK_EQ(sizes.size(), 3u);
+    const int pose_columns = static_cast<int>(active_[1].size() + active_[2].size());
+    if (pose_columns > ProfileCost::kTwistSize) {
+      twist_ = true;
+      factored_ = static_cast<int>(active_[0].size()) + ProfileCost::kTwistSize;
+    }
+  }
+  if (!twist_) factored_ = m_;
+  set_num_residuals(factored_ + 1);
 }
 
 bool CompressedCost::Evaluate(double const* const* parameters, double* residuals,
                               double** jacobians) const {
   const int n = inner_->num_residuals();
-  const int rows = m_ + 1;
+  const int rows = factored_ + 1;
   const std::vector<int32_t>& sizes = parameter_block_sizes();
   Workspace& w = ThreadWorkspace();
   w.r.resize(n);
@@ -64,53 +86,79 @@ bool CompressedCost::Evaluate(double const* const* parameters, double* residuals
     std::fill(residuals + 1, residuals + rows, 0.0);
     return true;
   }
-  // The inner Jacobian of every block with an active column (needed for A whether or not
-  // Ceres asks for that block), row-major n x size.
+  // The columns factored: A = [J_m | r], or in the twist form [J_intr,active | G | r].
+  std::vector<Source>& src = w.sources;
+  src.resize(rows);
   w.j.resize(sizes.size());
-  std::vector<double*> inner_j(sizes.size(), nullptr);
-  for (size_t b = 0; b < sizes.size(); ++b) {
-    if (active_[b].empty()) continue;
-    w.j[b].resize(static_cast<size_t>(n) * sizes[b]);
-    inner_j[b] = w.j[b].data();
-  }
-  if (!inner_->Evaluate(parameters, w.r.data(), inner_j.data())) return false;
-  // A = [J_m | r] (column-major n x rows).
-  w.a.resize(n, rows);
-  int col = 0;
-  for (size_t b = 0; b < sizes.size(); ++b) {
-    for (int c : active_[b]) {
-      const double* src = w.j[b].data() + c;
-      double* dst = w.a.col(col++).data();
-      for (int i = 0; i < n; ++i) dst[i] = src[static_cast<size_t>(i) * sizes[b]];
+  if (twist_) {
+    double* j_intr = nullptr;
+    if (!active_[0].empty()) {
+      w.j[0].resize(static_cast<size_t>(n) * sizes[0]);
+      j_intr = w.j[0].data();
+    }
+    w.twist.resize(static_cast<size_t>(n) * ProfileCost::kTwistSize);
+    if (!profile_->EvaluateTwist(parameters, w.r.data(), j_intr, w.twist.data(), w.map.data())) {
+      return false;
+    }
+    int col = 0;
+    for (int c : active_[0]) src[col++] = {j_intr + c, sizes[0]};
+    for (int t = 0; t < ProfileCost::kTwistSize; ++t) {
+      src[col++] = {w.twist.data() + t, ProfileCost::kTwistSize};
+    }
+  } else {
+    // The inner Jacobian of every block with an active column (needed for A whether or not
+    // Ceres asks for that block), row-major n x size.
+    std::vector<double*> inner_j(sizes.size(), nullptr);
+    for (size_t b = 0; b < sizes.size(); ++b) {
+      if (active_[b].empty()) continue;
+      w.j[b].resize(static_cast<size_t>(n) * sizes[b]);
+      inner_j[b] = w.j[b].data();
+    }
+    if (!inner_->Evaluate(parameters, w.r.data(), inner_j.data())) return false;
+    int col = 0;
+    for (size_t b = 0; b < sizes.size(); ++b) {
+      for (int c : active_[b]) src[col++] = {w.j[b].data() + c, sizes[b]};
     }
   }
-  std::copy(w.r.begin(), w.r.end(), w.a.col(m_).data());
+  src[rows - 1] = {w.r.data(), 1};
   // Unit columns first (S = diag(|A_j|)), F = R S from the QR of A S^-1 (the header).
-  w.scale.resize(rows);
+  w.norm.setZero(rows);
   for (int c = 0; c < rows; ++c) {
-    const double norm = w.a.col(c).norm();
-    w.scale[c] = norm > 0.0 ? norm : 1.0;
-    w.a.col(c) /= w.scale[c];
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double a = src[c].data[static_cast<size_t>(i) * src[c].stride];
+      sum += a * a;
+    }
+    w.norm[c] = sum > 0.0 ? std::sqrt(sum) : 1.0;
   }
-  Eigen::MatrixXd& f = w.f;
-  f.setZero(rows, rows);  // fewer points than rows: zero rows below
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(w.a);
-  const int k = std::min(n, rows);
-  f.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
-  f *= w.scale.asDiagonal();
+  w.inv_norm.resize(rows);
+  for (int c = 0; c < rows; ++c) w.inv_norm[c] = 1.0 / w.norm[c];
+  w.row.resize(rows);
+  w.factor.Reset(rows);
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < rows; ++c) w.row[c] = src[c].data[static_cast<size_t>(i) * src[c].stride];
+    w.factor.AddRow(w.row.data(), w.inv_norm.data());
+  }
+  const Eigen::MatrixXd f = w.factor.R() * w.norm.asDiagonal();
   if (!f.allFinite()) return false;
-  for (int i = 0; i < rows; ++i) residuals[i] = f(i, m_);
-  col = 0;
+  for (int i = 0; i < rows; ++i) residuals[i] = f(i, rows - 1);
+  // Ceres' Jacobian: F's columns (twist form: the pose columns F_G T).
+  Eigen::MatrixXd pose;  // rows x 12, twist form
+  if (twist_) pose = f.middleCols(active_[0].size(), ProfileCost::kTwistSize) * w.map;
+  int col = 0;
   for (size_t b = 0; b < sizes.size(); ++b) {
     if (jacobians[b] == nullptr) {
-      col += static_cast<int>(active_[b].size());
+      if (!twist_ || b == 0) col += static_cast<int>(active_[b].size());
       continue;
     }
     double* jb = jacobians[b];
     std::fill(jb, jb + static_cast<size_t>(rows) * sizes[b], 0.0);
     for (int c : active_[b]) {
-      for (int i = 0; i < rows; ++i) jb[static_cast<size_t>(i) * sizes[b] + c] = f(i, col);
-      ++col;
+      for (int i = 0; i < rows; ++i) {
+        jb[static_cast<size_t>(i) * sizes[b] + c] =
+            twist_ && b > 0 ? pose(i, (b - 1) * kPoseSize + c) : f(i, col);
+      }
+      if (!twist_ || b == 0) ++col;
     }
   }
   return true;

@@ -14,6 +14,7 @@
 #include "model/transform_chain.h"
 #include "solver/point_loss.h"
 #include "solver/profile_cost.h"
+#include "solver/triangular_factor.h"
 
 namespace lpcal {
 
@@ -22,29 +23,31 @@ namespace {
 constexpr int P = kNumParams;
 using RowJ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// R <- the triangular factor of [R; rows] (Householder QR), so that R^T R gains rows^T rows.
-// R is P x P upper triangular; rows has P columns.
+// R <- the triangular factor of [R; rows] (Householder QR, solver/triangular_factor.h), so
+// that R^T R gains rows^T rows. R is P x P upper triangular; rows has P columns.
 void AppendRows(const Eigen::MatrixXd& rows, Eigen::MatrixXd* R) {
   if (rows.rows() == 0) return;
-  Eigen::MatrixXd stacked(R->rows() + rows.rows(), R->cols());
-  stacked << *R, rows;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(stacked);
-  *R = qr.matrixQR().topRows(R->cols()).triangularView<Eigen::Upper>();
+  TriangularFactor f(static_cast<int>(R->cols()));
+  f.AddRows(*R);
+  f.AddRows(rows);
+  *R = f.R();
 }
 
 // One profile's residuals r (plain squares; the loss decides what each point counts for) and
-// their Jacobian over the three blocks at `parameters`, the detection form's scales s_i held
-// at them; with `with_slopes` the s_i = de/dv in either form (the detection noise's weight:
-// the height residual moves by the same e' delta to first order). Buffers reused across calls.
+// their Jacobian in the twist form (solver/profile_cost.h: J over the intrinsics, the twist
+// rows G and the profile's map T, J_pose = G T) at `parameters`, the detection form's scales
+// s_i held at them; with `with_slopes` the s_i = de/dv in either form (the detection noise's
+// weight: the height residual moves by the same e' delta to first order). Buffers reused
+// across calls.
 struct ProfileEvaluation {
-  RowJ j0, j1, j2;
+  RowJ j0, twist;
+  Eigen::Matrix<double, ProfileCost::kTwistSize, 2 * kPoseSize, Eigen::RowMajor> map;
   std::vector<double> r, scales;
   // Row i of J over every kNumParams column.
   Eigen::Matrix<double, P, 1> Row(int i) const {
     Eigen::Matrix<double, P, 1> a;
     a.segment<kNumIntrinsics>(kIntrinsicOffset) = j0.row(i).transpose();
-    a.segment<kPoseSize>(kHandEyeOffset) = j1.row(i).transpose();
-    a.segment<kPoseSize>(kPlateOffset) = j2.row(i).transpose();
+    a.segment<2 * kPoseSize>(kHandEyeOffset) = map.transpose() * twist.row(i).transpose();
     return a;
   }
 };
@@ -60,10 +63,21 @@ void EvaluateProfile(const Observations& obs, const ProfileObservation& po,
   if (detection || with_slopes) cost->DetectionScales(parameters, out->scales.data());
   out->r.resize(n);
   out->j0.resize(n, kNumIntrinsics);
-  out->j1.resize(n, kPoseSize);
-  out->j2.resize(n, kPoseSize);
-  double* jacobians[3] = {out->j0.data(), out->j1.data(), out->j2.data()};
-  CHECK(cost->Evaluate(parameters, out->r.data(), jacobians));
+  out->twist.resize(n, ProfileCost::kTwistSize);
+  CHECK(cost->EvaluateTwist(parameters, out->r.data(), out->j0.data(), out->twist.data(),
+                            out->map.data()));
+}
+
+// The reduced columns of a profile (the twist form): the intrinsics `intr` of the
+// observations' kind, then G's six. E (|intr| + 6 x kNumParams) maps a reduced row to the
+// full one, a = E^T [J_intr | G]_i; a triangular factor F of the reduced rows gives F E, of
+// the same F^T F over the full columns.
+Eigen::MatrixXd TwistExpansion(const std::vector<int>& intr, const ProfileEvaluation& pe) {
+  const int qi = static_cast<int>(intr.size());
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(qi + ProfileCost::kTwistSize, P);
+  for (int t = 0; t < qi; ++t) E(t, intr[t]) = 1.0;
+  E.block(qi, kHandEyeOffset, ProfileCost::kTwistSize, 2 * kPoseSize) = pe.map;
+  return E;
 }
 
 // The map from a block's columns [J_q | L] (K - 1 = q + 3 of them) to eta = [g, L], g = -J_xyz
@@ -108,18 +122,33 @@ std::vector<int> StructuralColumns(bool sensor_xz) {
   return cols;
 }
 
+// The intrinsics among `cols`.
+std::vector<int> IntrinsicColumns(const std::vector<int>& cols) {
+  std::vector<int> intr;
+  for (int c : cols) {
+    if (c >= kIntrinsicOffset && c < kIntrinsicOffset + kNumIntrinsics) intr.push_back(c);
+  }
+  return intr;
+}
+
 // The sums of one scan, profile by profile in blocks: with q = |cols| columns of J kept and
 // K = q + 3 + 1, the rows of a profile's accepted points
 //   M = [J_q | L | r]   (L_i = l_i x g_i, the rotation part of eta_i; r_i the residual)
 //   W = diag(s_i) [J_q | L]   (points with a finite scale; else a zero row)
-// give, through M^T M (its triangular factor by Householder QR, stacked over the profiles:
-// the scan's R_M with R_M^T R_M = sum M^T M) and W^T W (summed: its rank update, 27 us for
-// a 650 x 22 block against a QR's 70 us, measured; only products H^+ H_s H^+ read it, no
-// rank is judged on it, so its square root is not needed), every sum of the
-// header: J^T J, J^T eta (eta_i = [g_i, L_i], g_i = -J_i over (X_BR, Y_BR, Z_BR)), eta^T eta,
-// J^T r; sum s^2 J^T J and sum s^2 eta eta^T; and per profile J^T G_j = -(J^T J)_(:, xyz),
-// G_j^T G_j = (J^T J)_(xyz, xyz). R of J is R_M's leading q x q block (QR's first columns
-// depend on the first columns only).
+// give, through M^T M (a triangular factor, stacked over the profiles: the scan's R_M with
+// R_M^T R_M = sum M^T M) and W^T W, every sum of the header: J^T J, J^T eta (eta_i = [g_i,
+// L_i], g_i = -J_i over (X_BR, Y_BR, Z_BR)), eta^T eta, J^T r; sum s^2 J^T J and
+// sum s^2 eta eta^T; and per profile J^T G_j = -(J^T J)_(:, xyz), G_j^T G_j =
+// (J^T J)_(xyz, xyz). R of J is R_M's leading q x q block (QR's first columns depend on the
+// first columns only).
+// In the twist form. Every column of M but r is a fixed combination of a profile's reduced
+// row [J_intr | G]_i (solver/profile_cost.h): J_pose = G T, and with R_BP the plate's
+// rotation in base axes, g_i = R_BP w_i and the lever l_i = R_BS P_S = R_BP (R_PS P_S), so
+//   L_i = l_i x g_i = R_BP (R_PS P_S x w_i) = R_BP G_rot,i.
+// So M = M' X, M' = [J_intr | G | r] (qi + 6 + 1 columns: 19 for image_v, against M's 28),
+// X the profile's map, and the triangular factor F' of M' (solver/triangular_factor.h) gives
+// F' X with (F' X)^T (F' X) = M^T M; likewise W^T W = X^T (W'^T W') X from the rank update of
+// W' = diag(s_i) [J_intr | G] (18 columns against 27).
 void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles,
                     const ParamVector& values, const PlateGeometry& plate,
                     const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
@@ -130,19 +159,31 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   const double* pl = values.data() + kPlateOffset;
   const double* parameters[3] = {intr, he, pl};
   const Rigid3<double> flange_from_sensor = RigidFromPose(he);
-  const SensorTrig<double> trig = SensorTrigOf(intr);
+  const Rigid3<double> base_from_plate = RigidFromPose(pl);
   ScanInformation& info = out->info;
   const std::vector<int> cols = StructuralColumns(obs.sensor_xz);
+  const std::vector<int> intr_cols = IntrinsicColumns(cols);
   const int q = static_cast<int>(cols.size());
   const int K = q + 4;
+  const int qi = static_cast<int>(intr_cols.size());
+  const int Kr = qi + ProfileCost::kTwistSize + 1;  // M' = [J_intr | G | r]
   int xyz = 0;  // the index of X_BR among cols (Y_BR, Z_BR follow)
   while (cols[xyz] != kPlateOffset) ++xyz;
   ProfileEvaluation pe;
   const std::vector<double>& r = pe.r;
   const std::vector<double>& scales = pe.scales;
-  Eigen::MatrixXd M, W, Rm = Eigen::MatrixXd::Zero(K, K);
-  Eigen::MatrixXd WtW_lower = Eigen::MatrixXd::Zero(K - 1, K - 1);  // sum W^T W, lower half
+  TriangularFactor profile_factor(Kr), scan_factor(K);
+  Eigen::MatrixXd W;
+  Eigen::MatrixXd WtW = Eigen::MatrixXd::Zero(K - 1, K - 1);  // sum W^T W
+  Eigen::MatrixXd WtW_lower(Kr - 1, Kr - 1);                  // one profile's W'^T W', lower
   Eigen::MatrixXd Jit = Eigen::MatrixXd::Zero(q, q);
+  Eigen::MatrixXd Hg_reduced(Kr - 1, kNumPlateTolerances);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(Kr, K);  // M = M' X (the comment above)
+  X(Kr - 1, K - 1) = 1.0;
+  for (int c = 0; c < 3; ++c) {
+    for (int a = 0; a < 3; ++a) X(qi + a, q + c) = base_from_plate.R[3 * c + a];  // R_BP
+  }
+  std::vector<double> row(Kr);
   const bool detection = form == ResidualForm::kDetection;
   const Eigen::MatrixXd Keta = ProfileEta(xyz, q);  // [J_q | L] -> eta
   // The arm model (the header): each profile's joints, and the sums of C_j A_j.
@@ -184,9 +225,9 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       dr_dg[g].resize(n);
       for (int i = 0; i < n; ++i) dr_dg[g][i] = (up[i] - down[i]) / (2.0 * kPlateStepMm);
     }
-    const Rigid3<double> base_from_sensor = Compose(po.base_from_flange, flange_from_sensor);
-    M.resize(n, K);
-    W.resize(n, K - 1);
+    profile_factor.Reset(Kr);
+    W.resize(n, Kr - 1);
+    Hg_reduced.setZero();
     int rows = 0;
     for (int i = 0; i < n; ++i) {
       const double e = std::abs(r[i]);
@@ -195,31 +236,23 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       const bool inside =
           loss.kind == PointLoss::Kind::kSquared || (gated ? e < loss.scale : e <= c);
       if (!inside && (gated || !std::isfinite(r[i]))) continue;  // no residual, no slope
-      const Eigen::Matrix<double, P, 1> a = pe.Row(i);
       if (!inside) {  // Huber beyond c: a constant pull psi = c sign(e), no slope (psi' = 0)
+        const Eigen::Matrix<double, P, 1> a = pe.Row(i);
         out->O.noalias() += c * c * a * a.transpose();
         ++out->pulled;
         continue;
       }
-      // g = dr/dP_B = -dr/d(X_BR, Y_BR, Z_BR); the lever P_B - o_S = R_BS P_S.
-      const Eigen::Vector3d g = -a.segment<3>(kPlateOffset);
-      double p_s[3], lever[3];
-      SensorPointOf(obs.sensor_xz, intr, trig, obs.A(po.begin + i), obs.v[po.begin + i], p_s);
-      for (int row = 0; row < 3; ++row) {
-        lever[row] = base_from_sensor.R[3 * row] * p_s[0] +
-                     base_from_sensor.R[3 * row + 1] * p_s[1] +
-                     base_from_sensor.R[3 * row + 2] * p_s[2];
-      }
-      const Eigen::Vector3d l = Eigen::Vector3d(lever[0], lever[1], lever[2]).cross(g);
-      for (int t = 0; t < q; ++t) M(rows, t) = a[cols[t]];
-      M.block<1, 3>(rows, q) = l.transpose();
-      M(rows, q + 3) = r[i];
+      for (int t = 0; t < qi; ++t) row[t] = pe.j0(i, intr_cols[t]);
+      for (int t = 0; t < ProfileCost::kTwistSize; ++t) row[qi + t] = pe.twist(i, t);
+      row[Kr - 1] = r[i];
+      profile_factor.AddRow(row.data());
       for (int t = 0; t < kNumPlateTolerances; ++t) {
-        if (tolerances[t] && std::isfinite(dr_dg[t][i])) out->Hg.col(t) += a * dr_dg[t][i];
+        if (!tolerances[t] || !std::isfinite(dr_dg[t][i])) continue;
+        for (int u = 0; u < Kr - 1; ++u) Hg_reduced(u, t) += row[u] * dr_dg[t][i];
       }
       const double s = scales[i];
       if (std::isfinite(s)) {  // no root (an outlier within the gate): no weight
-        W.row(rows) = s * M.row(rows).head(K - 1);
+        for (int u = 0; u < Kr - 1; ++u) W(rows, u) = s * row[u];
         info.sum_s2 += s * s;
         info.sum_s4 += s * s * s * s;
       } else {
@@ -231,11 +264,12 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       ++rows;
     }
     if (rows == 0) continue;
-    // The profile's M^T M from its own factor, for J^T G_j; then into the scan's.
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M.topRows(rows));
-    Eigen::MatrixXd Rp = Eigen::MatrixXd::Zero(K, K);
-    const int kr = std::min(rows, K);
-    Rp.topRows(kr) = qr.matrixQR().topRows(kr).triangularView<Eigen::Upper>();
+    // The profile's map X (the comment above): J_q's columns of E, L's of R_BP, r's.
+    const Eigen::MatrixXd E = TwistExpansion(intr_cols, pe);
+    for (int t = 0; t < q; ++t) X.block(0, t, Kr - 1, 1) = E.col(cols[t]);
+    if (out->Hg.size() > 0) out->Hg.noalias() += E.transpose() * Hg_reduced;
+    // The profile's factor of M, for J^T G_j; then into the scan's.
+    const Eigen::MatrixXd Rp = profile_factor.R() * X;  // Kr x K, Rp^T Rp = M^T M
     const Eigen::MatrixXd D = -(Rp.leftCols(q).transpose() * Rp.middleCols(xyz, 3));  // J^T G_j
     const Eigen::Matrix3d GtG = Rp.middleCols(xyz, 3).transpose() * Rp.middleCols(xyz, 3);
     Jit.noalias() += D * D.transpose();
@@ -251,12 +285,15 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       arm_noise.noalias() += Cn * Cn.transpose();
       info.arm_trace += (Ej * A * A.transpose()).trace();
     }
-    AppendRows(Rp, &Rm);
+    scan_factor.AddRows(Rp);
+    WtW_lower.setZero();
     WtW_lower.selfadjointView<Eigen::Lower>().rankUpdate(W.topRows(rows).transpose());
+    const Eigen::MatrixXd Xw = X.topLeftCorner(Kr - 1, K - 1);
+    WtW.noalias() += Xw.transpose() * WtW_lower.selfadjointView<Eigen::Lower>() * Xw;
   }
   // Back to the header's layout: eta = [g, L] with g = -J_xyz.
+  const Eigen::MatrixXd& Rm = scan_factor.R();
   const Eigen::MatrixXd MtM = Rm.transpose() * Rm;
-  const Eigen::MatrixXd WtW = WtW_lower.selfadjointView<Eigen::Lower>();
   if (arm) {
     info.arm_D = Eigen::MatrixXd::Zero(P, kArmCellErrors);
     info.arm_noise = Eigen::MatrixXd::Zero(P, P);

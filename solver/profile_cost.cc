@@ -1,8 +1,11 @@
 #include "solver/profile_cost.h"
 
 #include <ceres/jet.h>
+#include <glog/logging.h>
 
+#include <Eigen/Core>
 #include <cmath>
+#include <vector>
 
 #include "model/column_root.h"
 #include "model/parameters.h"
@@ -58,14 +61,44 @@ ProfileCost* ProfileCost::Of(const Observations& obs, const ProfileObservation& 
 
 bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
                            double** jacobians) const {
+  const bool want_j = jacobians != nullptr && (jacobians[0] || jacobians[1] || jacobians[2]);
+  if (!want_j) return EvaluateRows(parameters, residuals, nullptr, nullptr, nullptr);
+  if (jacobians[1] == nullptr && jacobians[2] == nullptr) {
+    return EvaluateRows(parameters, residuals, jacobians[0], nullptr, nullptr);
+  }
+  // J over [hand-eye | plate] = G T (the header), row by row.
+  thread_local std::vector<double> twist;
+  twist.resize(static_cast<size_t>(n_) * kTwistSize);
+  Eigen::Matrix<double, kTwistSize, 2 * kPoseSize, Eigen::RowMajor> map;
+  if (!EvaluateRows(parameters, residuals, jacobians[0], twist.data(), map.data())) return false;
+  for (int i = 0; i < n_; ++i) {
+    const Eigen::Map<const Eigen::Matrix<double, 1, kTwistSize>> g(
+        twist.data() + static_cast<size_t>(i) * kTwistSize);
+    const Eigen::Matrix<double, 1, 2 * kPoseSize> row = g * map;
+    for (int b = 1; b <= 2; ++b) {
+      if (jacobians[b] == nullptr) continue;
+      double* out = jacobians[b] + static_cast<size_t>(i) * kPoseSize;
+      for (int c = 0; c < kPoseSize; ++c) out[c] = row[(b - 1) * kPoseSize + c];
+    }
+  }
+  return true;
+}
+
+bool ProfileCost::EvaluateTwist(double const* const* parameters, double* residuals,
+                                double* j_intrinsics, double* twist_rows, double* twist_map) const {
+  CHECK(twist_rows != nullptr && twist_map != nullptr);
+  return EvaluateRows(parameters, residuals, j_intrinsics, twist_rows, twist_map);
+}
+
+bool ProfileCost::EvaluateRows(double const* const* parameters, double* residuals,
+                               double* j_intrinsics, double* twist_rows, double* twist_map) const {
   const double* intrinsics = parameters[0];
   const double* flange_from_sensor = parameters[1];
   const double* base_from_plate = parameters[2];
-  const bool want_j = jacobians != nullptr && (jacobians[0] || jacobians[1] || jacobians[2]);
   const SensorTrig<double> trig = SensorTrigOf(intrinsics);
   const bool reuse = SameRootParameters(parameters);
 
-  if (!want_j) {
+  if (j_intrinsics == nullptr && twist_rows == nullptr) {
     const Rigid3<double> plate_from_sensor =
         PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
     for (int i = 0; i < n_; ++i) {
@@ -84,17 +117,37 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
     return true;
   }
 
-  // plate_from_sensor with derivatives over the 12 pose numbers (hand-eye 0..5, plate 6..11).
-  using JP = ceres::Jet<double, 2 * kPoseSize>;
-  JP he[kPoseSize], pl[kPoseSize];
-  for (int k = 0; k < kPoseSize; ++k) {
-    he[k] = JP(flange_from_sensor[k], k);
-    pl[k] = JP(base_from_plate[k], kPoseSize + k);
-  }
-  const Rigid3<JP> T = PlateFromSensor(he, pl, base_from_flange_);
   Rigid3<double> Tv;
-  for (int k = 0; k < 9; ++k) Tv.R[k] = T.R[k].a;
-  for (int k = 0; k < 3; ++k) Tv.t[k] = T.t[k].a;
+  if (twist_rows != nullptr) {
+    // plate_from_sensor with derivatives over the 12 pose numbers (hand-eye 0..5, plate
+    // 6..11), and from them the map T: column k = (omega_k, dt/dk), omega_k the axial vector
+    // of dR/dk R^T (skew-symmetric; its symmetric part, zero but for rounding, is left out).
+    using JP = ceres::Jet<double, 2 * kPoseSize>;
+    JP he[kPoseSize], pl[kPoseSize];
+    for (int k = 0; k < kPoseSize; ++k) {
+      he[k] = JP(flange_from_sensor[k], k);
+      pl[k] = JP(base_from_plate[k], kPoseSize + k);
+    }
+    const Rigid3<JP> T = PlateFromSensor(he, pl, base_from_flange_);
+    for (int k = 0; k < 9; ++k) Tv.R[k] = T.R[k].a;
+    for (int k = 0; k < 3; ++k) Tv.t[k] = T.t[k].a;
+    for (int k = 0; k < 2 * kPoseSize; ++k) {
+      double m[9];  // dR/dk R^T
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          m[3 * a + b] = T.R[3 * a].v[k] * Tv.R[3 * b] + T.R[3 * a + 1].v[k] * Tv.R[3 * b + 1] +
+                         T.R[3 * a + 2].v[k] * Tv.R[3 * b + 2];
+        }
+      }
+      const int cols = 2 * kPoseSize;
+      twist_map[0 * cols + k] = 0.5 * (m[7] - m[5]);
+      twist_map[1 * cols + k] = 0.5 * (m[2] - m[6]);
+      twist_map[2 * cols + k] = 0.5 * (m[3] - m[1]);
+      for (int a = 0; a < 3; ++a) twist_map[(3 + a) * cols + k] = T.t[a].v[k];
+    }
+  } else {
+    Tv = PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
+  }
 
   // The camera's intrinsics f .. dV carry the Jet (image_v); sx, sz enter P_S linearly
   // (sensor_xz), their columns written directly.
@@ -108,15 +161,27 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
   using J2 = ceres::Jet<double, 2>;
   for (int i = 0; i < n_; ++i) {
     const DetectionRow row = Row(intrinsics, trig, Tv, i, reuse);
+    double psv[3];
     JI ps[3];
-    if (x_) {
-      SensorPointFromXz(intrinsics, JI(x_[i]), JI(row.v), ps);
+    if (j_intrinsics == nullptr) {  // only the pose's derivatives: P_S in double
+      if (x_) {
+        SensorPointFromXz(intrinsics, x_[i], row.v, psv);
+      } else {
+        SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, psv);
+      }
     } else {
-      SensorPointFromPixel(intr, trig_j, JI(u_[i]), JI(row.v), ps);
+      if (x_) {
+        SensorPointFromXz(intrinsics, JI(x_[i]), JI(row.v), ps);
+      } else {
+        SensorPointFromPixel(intr, trig_j, JI(u_[i]), JI(row.v), ps);
+      }
+      for (int k = 0; k < 3; ++k) psv[k] = ps[k].a;
     }
-    const double psv[3] = {ps[0].a, ps[1].a, ps[2].a};
-    double pr[3];
-    Apply(Tv, psv, pr);
+    double rp[3];  // R P_S
+    for (int k = 0; k < 3; ++k) {
+      rp[k] = Tv.R[3 * k] * psv[0] + Tv.R[3 * k + 1] * psv[1] + Tv.R[3 * k + 2] * psv[2];
+    }
+    const double pr[3] = {rp[0] + Tv.t[0], rp[1] + Tv.t[1], rp[2] + Tv.t[2]};
     const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), surface_);
     double dr_dd;
     loss_.AtSlope(row.slope).Apply(row.offset + row.factor * (ref.a - pr[2]), &residuals[i],
@@ -124,32 +189,25 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals,
     // de/dP_R, scaled by dd/de (1, or s/e' in the detection form) and the loss' dr/dd.
     const double dr_de = dr_dd * row.factor;
     const double w[3] = {dr_de * ref.v[0], dr_de * ref.v[1], -dr_de};
-    if (jacobians[0]) {
+    if (j_intrinsics != nullptr) {
       double wr[3];  // w^T R
       for (int j = 0; j < 3; ++j) wr[j] = w[0] * Tv.R[j] + w[1] * Tv.R[3 + j] + w[2] * Tv.R[6 + j];
-      double* row = jacobians[0] + static_cast<size_t>(i) * kNumIntrinsics;
+      double* out = j_intrinsics + static_cast<size_t>(i) * kNumIntrinsics;
       for (int c = 0; c < kNumCameraIntrinsics; ++c) {
-        row[c] = wr[0] * ps[0].v[c] + wr[1] * ps[1].v[c] + wr[2] * ps[2].v[c];
+        out[c] = wr[0] * ps[0].v[c] + wr[1] * ps[1].v[c] + wr[2] * ps[2].v[c];
       }
       // dP_S/dsx = (0, x, 0), dP_S/dsz = (0, 0, z) (sensor_xz); 0 for image_v.
-      row[kSX] = x_ ? wr[1] * x_[i] : 0.0;
-      row[kSZ] = x_ ? wr[2] * v_[i] : 0.0;
+      out[kSX] = x_ ? wr[1] * x_[i] : 0.0;
+      out[kSZ] = x_ ? wr[2] * v_[i] : 0.0;
     }
-    if (jacobians[1] || jacobians[2]) {
-      Eigen::Matrix<double, 2 * kPoseSize, 1> g = Eigen::Matrix<double, 2 * kPoseSize, 1>::Zero();
-      for (int k = 0; k < 3; ++k) {
-        const auto d = T.R[3 * k].v * psv[0] + T.R[3 * k + 1].v * psv[1] +
-                       T.R[3 * k + 2].v * psv[2] + T.t[k].v;
-        g += w[k] * d;
-      }
-      if (jacobians[1]) {
-        double* row = jacobians[1] + static_cast<size_t>(i) * kPoseSize;
-        for (int c = 0; c < kPoseSize; ++c) row[c] = g[c];
-      }
-      if (jacobians[2]) {
-        double* row = jacobians[2] + static_cast<size_t>(i) * kPoseSize;
-        for (int c = 0; c < kPoseSize; ++c) row[c] = g[kPoseSize + c];
-      }
+    if (twist_rows != nullptr) {  // G_i = (R P_S x w, w)
+      double* g = twist_rows + static_cast<size_t>(i) * kTwistSize;
+      g[0] = rp[1] * w[2] - rp[2] * w[1];
+      g[1] = rp[2] * w[0] - rp[0] * w[2];
+      g[2] = rp[0] * w[1] - rp[1] * w[0];
+      g[3] = w[0];
+      g[4] = w[1];
+      g[5] = w[2];
     }
   }
   return true;

@@ -37,6 +37,14 @@
 //   P_S(intrinsics; u_i, v_i)            per point, Jet<12> over the intrinsics;
 //   grad Ref_b(X_R, Y_R)                 per point, Jet<2>;
 //   de/dintr = w^T R dP_S/dintr,   de/dpose = w^T (dR P_S + dt),   w = (dRef/dX, dRef/dY, -1).
+// Twist form of the pose's derivatives. plate_from_sensor (R, t) moves with the 12 pose
+// numbers only through its six degrees of freedom: dR/dk = [omega_k]x R (omega_k the axial
+// vector of dR/dk R^T), so w^T (dR/dk P_S + dt/dk) = (R P_S x w) . omega_k + w . dt/dk and
+//   J_pose,i = G_i T,   G_i = (R P_S,i x w_i, w_i)   (1 x 6, per point),
+//                       T = [omega_k; dt/dk]_k       (6 x 12, once per profile),
+// the rows of a profile's J over both poses span six columns, not twelve. Evaluate writes
+// G_i T; EvaluateTwist returns G and T apart (solver/compressed_cost.h factors [J_intr | G | r]
+// in place of [J_intr | J_pose | r], solver/covariance.h likewise: fewer columns).
 // One block per profile is about 2x faster and 3x leaner than one per point at 4 M points.
 //
 // The detection form's roots v^_i are kept from one evaluation to the next (per point: the
@@ -89,6 +97,14 @@ class ProfileCost : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
+  // The twist form (the header): residuals (n), J over the intrinsics block (n x
+  // kNumIntrinsics, row-major; nullptr: not wanted), the twist rows G (n x kTwistSize,
+  // row-major) and T (kTwistSize x 2 kPoseSize, row-major: hand-eye columns, then plate), so
+  // that J over [hand-eye | plate] = G T.
+  static constexpr int kTwistSize = 6;
+  bool EvaluateTwist(double const* const* parameters, double* residuals, double* j_intrinsics,
+                     double* twist_rows, double* twist_map) const;
+
   // s_i = de/dv at the model's row v^_i for the parameters given (mm per px), NaN where no
   // root is found: the scales of the detection form. sensor_xz: s_i = de/dz (1; the weight
   // of the noise of z in the covariance, solver/covariance.h; no detection form).
@@ -109,6 +125,9 @@ class ProfileCost : public ceres::CostFunction {
     double factor = 1.0;
     double slope = std::nan("");  // s_i (detection form), for a standardized loss
   };
+  // Residuals and, where not nullptr, J over the intrinsics and the twist form's G and T.
+  bool EvaluateRows(double const* const* parameters, double* residuals, double* j_intrinsics,
+                    double* twist_rows, double* twist_map) const;
   // `reuse`: the parameters are those of the roots kept (the header).
   DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
                    const Rigid3<double>& plate_from_sensor, int i, bool reuse) const;

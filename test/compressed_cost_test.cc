@@ -4,8 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <memory>
 #include <random>
 #include <vector>
+
+#include "model/simulator.h"
+#include "solver/calibration_options.h"
+#include "solver/observations.h"
+#include "solver/profile_cost.h"
+#include "test/small_simulation.h"
 
 namespace lpcal {
 namespace {
@@ -46,8 +53,8 @@ class FixedCost : public ceres::SizedCostFunction<ceres::DYNAMIC, 4, 3> {
 
 // The compressed block's products against the full block's, computed directly: J~^T J~ =
 // J^T J over the active columns (zero in the held ones), J~^T r~ = J^T r, |r~|^2 = |r|^2.
-// Tolerance: 1e-12 relative to the products' scale (|J|^2 ~ 1e6 n): the LDL^T reproduces G
-// to a few ulp of its largest entries (Eigen's pivoted LDL^T is backward stable).
+// Tolerance: 1e-12 relative to the products' scale (|J|^2 ~ 1e6 n): Householder QR
+// reproduces G to a few hundred ulp of its largest entries (backward stable).
 TEST(CompressedCost, ReproducesTheNormalEquationsOfTheFullBlock) {
   const int n = 650;
   auto* inner = new FixedCost(n, 7);
@@ -81,6 +88,93 @@ TEST(CompressedCost, ReproducesTheNormalEquationsOfTheFullBlock) {
   ASSERT_TRUE(cost.Evaluate(params, rn.data(), nullptr));
   EXPECT_DOUBLE_EQ(rn[0], r.norm());
   for (int i = 1; i < rows; ++i) EXPECT_EQ(rn[i], 0.0);
+}
+
+// The twist form (compressed_cost.h): a profile of a simulation, 6 free intrinsics and both
+// poses free (12 columns: more than the twist's 6), so Ceres gets 6 + 6 + 1 rows, whose
+// products equal the full ProfileCost's over the active columns, J^T J, J^T r, |r|^2, in
+// either residual form. With the hand-eye held (6 pose columns) the direct form: m + 1 rows.
+// Tolerances: 1e-11 of the products' scale per entry (sqrt(G_ii G_jj)): the QR's backward
+// error is ~1e-14 there, and the twist map T carries the poses' columns through one more
+// product (|T| up to ~1e3 mm per rad against unit columns); a wrong map or a missing column
+// moves an entry by its whole size.
+TEST(CompressedCost, TwistFormReproducesTheFullProfileBlock) {
+  const SimulationOptions so = SmallSimulation("detection-only", 5);
+  const SimulationOutput sim = Simulate(so);
+  const Observations obs = BuildObservations(sim.scans, {}, {});
+  ParamVector x = so.truth;
+  x[kXSZ] += 0.2;  // off the optimum, as during a fit
+  x[kRZBR] += 0.01;
+  const double* params[3] = {x.data(), x.data() + kHandEyeOffset, x.data() + kPlateOffset};
+  const CalibrationOptions defaults;
+  std::vector<int> held_intr;
+  for (int c = 0; c < kNumIntrinsics; ++c) {
+    if (!defaults.optimize[kIntrinsicOffset + c]) held_intr.push_back(c);
+  }
+  const int m_intr = kNumIntrinsics - static_cast<int>(held_intr.size());
+  ASSERT_EQ(m_intr, 6);
+  for (const bool detection : {false, true}) {
+    for (const bool hand_eye_held : {false, true}) {
+      const ProfileObservation& po = obs.profiles[7];
+      const int n = static_cast<int>(po.end - po.begin);
+      std::vector<double> scales(n);
+      const std::unique_ptr<ProfileCost> probe(
+          ProfileCost::Of(obs, po, PlateGeometry(), PlateSurface(0.3)));
+      probe->DetectionScales(params, scales.data());
+      const double* s = detection ? scales.data() : nullptr;
+      const std::unique_ptr<ProfileCost> full(
+          ProfileCost::Of(obs, po, PlateGeometry(), PlateSurface(0.3), PointLoss::Huber(0.1), s));
+      const std::vector<int> all = {0, 1, 2, 3, 4, 5};
+      const CompressedCost cost(
+          ProfileCost::Of(obs, po, PlateGeometry(), PlateSurface(0.3), PointLoss::Huber(0.1), s),
+          {held_intr, hand_eye_held ? all : std::vector<int>{}, {}});
+      const int rows = cost.num_residuals();
+      EXPECT_EQ(rows, m_intr + 6 + 1);  // 6 pose columns either way: factored directly or as G
+      EXPECT_EQ(cost.factored_columns(), m_intr + 6);
+      EXPECT_EQ(cost.active_columns(), m_intr + (hand_eye_held ? 6 : 12));
+
+      // The full block's J over every column, the held ones zeroed.
+      std::vector<double> r(n), j0(n * kNumIntrinsics), j1(n * 6), j2(n * 6);
+      double* jf[3] = {j0.data(), j1.data(), j2.data()};
+      ASSERT_TRUE(full->Evaluate(params, r.data(), jf));
+      Eigen::MatrixXd J(n, kNumParams);
+      for (int i = 0; i < n; ++i) {
+        for (int c = 0; c < kNumIntrinsics; ++c) J(i, c) = j0[i * kNumIntrinsics + c];
+        for (int c = 0; c < 6; ++c) {
+          J(i, kHandEyeOffset + c) = hand_eye_held ? 0.0 : j1[i * 6 + c];
+          J(i, kPlateOffset + c) = j2[i * 6 + c];
+        }
+      }
+      for (int c : held_intr) J.col(c).setZero();
+      const Eigen::Map<Eigen::VectorXd> rv(r.data(), n);
+
+      std::vector<double> rc(rows), c0(rows * kNumIntrinsics), c1(rows * 6), c2(rows * 6);
+      double* jc[3] = {c0.data(), c1.data(), c2.data()};
+      ASSERT_TRUE(cost.Evaluate(params, rc.data(), jc));
+      Eigen::MatrixXd Jc(rows, kNumParams);
+      for (int i = 0; i < rows; ++i) {
+        for (int c = 0; c < kNumIntrinsics; ++c) Jc(i, c) = c0[i * kNumIntrinsics + c];
+        for (int c = 0; c < 6; ++c) {
+          Jc(i, kHandEyeOffset + c) = c1[i * 6 + c];
+          Jc(i, kPlateOffset + c) = c2[i * 6 + c];
+        }
+      }
+      const Eigen::Map<Eigen::VectorXd> rcv(rc.data(), rows);
+      const Eigen::MatrixXd G = J.transpose() * J, Gc = Jc.transpose() * Jc;
+      const double r2 = rv.squaredNorm();
+      for (int a = 0; a < kNumParams; ++a) {
+        for (int b = 0; b < kNumParams; ++b) {
+          const double scale = std::sqrt(G(a, a) * G(b, b));
+          EXPECT_LE(std::abs(Gc(a, b) - G(a, b)), 1e-11 * scale + 1e-300)
+              << ParamName(a) << ", " << ParamName(b) << (detection ? " detection" : " height");
+        }
+        EXPECT_LE(std::abs((Jc.col(a).dot(rcv)) - J.col(a).dot(rv)),
+                  1e-11 * std::sqrt(G(a, a) * r2) + 1e-300)
+            << ParamName(a);
+      }
+      EXPECT_NEAR(rcv.squaredNorm(), r2, 1e-12 * r2);
+    }
+  }
 }
 
 }  // namespace

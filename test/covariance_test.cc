@@ -12,10 +12,13 @@
 #include <random>
 
 #include "model/simulator.h"
+#include "model/transform_chain.h"
 #include "solver/calibrate.h"
 #include "solver/identifiability.h"
 #include "solver/lm_calibration.h"
+#include "solver/observations.h"
 #include "solver/point_loss.h"
+#include "solver/profile_cost.h"
 #include "test/small_simulation.h"
 
 namespace lpcal {
@@ -390,6 +393,126 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
       EXPECT_NEAR(c.independent(a, b), ceres_value, 1e-6 * scale)
           << ParamName(c.params[a]) << ", " << ParamName(c.params[b]);
     }
+  }
+}
+
+// The sums of AccumulateInformation (computed in the twist form, covariance.cc) against the
+// header's per-point definitions, summed here from ProfileCost::Evaluate's full rows a_i and
+// the lever built apart (SensorPointOf, base_from_sensor): per scan H, J^T eta, eta^T eta,
+// sum s^2 a a^T, sum s^2 eta eta^T, J^T r, the jitter's sum_j (J^T G_j)(J^T G_j)^T, and
+// Huber's pulled O. The lever is taken at the point the residual is evaluated at (the
+// detection form's root v^_i). Height form with plain squares; detection form with a Huber c
+// small enough that some points are pulled. Tolerance 1e-10 of sqrt(X_aa X_bb) per entry:
+// two summation orders of ~10^3 terms, and a factor and its products between (the twist
+// form's F' X) — ~1e-13 measured; a wrong column or map moves an entry by its whole size.
+TEST(CovarianceTest, TwistFormSumsEqualThePerPointDefinitions) {
+  SimulationOptions so = SmallSimulation("detection-only", 4);
+  const SimulationOutput sim = Simulate(so);
+  const Observations obs = BuildObservations(sim.scans, {}, {});
+  ParamVector x = so.truth;
+  x[kXSZ] += 0.05;
+  const double* params[3] = {x.data(), x.data() + kHandEyeOffset, x.data() + kPlateOffset};
+  const PlateSurface surface(0.3);
+  const PlateGeometry plate;
+  UncertaintyOptions uo;
+  for (const bool detection : {false, true}) {
+    const ResidualForm form = detection ? ResidualForm::kDetection : ResidualForm::kHeight;
+    const PointLoss loss = detection ? PointLoss::Huber(0.004) : PointLoss::Squared();
+    const InformationSums sums = AccumulateInformation(obs, x, plate, surface, loss, form, uo, 1);
+    const Rigid3<double> flange_from_sensor = RigidFromPose(params[1]);
+    const SensorTrig<double> trig = SensorTrigOf(params[0]);
+    size_t pulled = 0;
+    Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);  // over every scan
+    for (size_t scan = 0; scan < sums.scans.size(); ++scan) {
+      Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P), Hs = H, Jit = H;
+      Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, 6), E = Eigen::MatrixXd::Zero(6, 6), Es = E;
+      Eigen::VectorXd Jr = Eigen::VectorXd::Zero(P);
+      for (const ProfileObservation& po : obs.profiles) {
+        if (po.scan != static_cast<int>(scan)) continue;
+        const int n = static_cast<int>(po.end - po.begin);
+        std::vector<double> s(n), roots(n), r(n), j0(n * kNumIntrinsics), j1(n * 6), j2(n * 6);
+        std::unique_ptr<ProfileCost> probe(ProfileCost::Of(obs, po, plate, surface));
+        probe->DetectionScales(params, s.data(), roots.data());
+        std::unique_ptr<ProfileCost> cost(ProfileCost::Of(
+            obs, po, plate, surface, PointLoss::Squared(), detection ? s.data() : nullptr));
+        cost->DetectionScales(params, s.data());
+        double* jac[3] = {j0.data(), j1.data(), j2.data()};
+        ASSERT_TRUE(cost->Evaluate(params, r.data(), jac));
+        const Rigid3<double> base_from_sensor = Compose(po.base_from_flange, flange_from_sensor);
+        Eigen::MatrixXd JtG = Eigen::MatrixXd::Zero(P, 3);
+        for (int i = 0; i < n; ++i) {
+          Eigen::Matrix<double, P, 1> a;
+          for (int c = 0; c < kNumIntrinsics; ++c) a[c] = j0[i * kNumIntrinsics + c];
+          for (int c = 0; c < 6; ++c) {
+            a[kHandEyeOffset + c] = j1[i * 6 + c];
+            a[kPlateOffset + c] = j2[i * 6 + c];
+          }
+          const double c_i = loss.AtSlope(s[i]).scale;
+          if (!std::isfinite(r[i])) continue;
+          if (loss.kind == PointLoss::Kind::kHuber && std::abs(r[i]) > c_i) {
+            O += c_i * c_i * a * a.transpose();
+            ++pulled;
+            continue;
+          }
+          const double v = detection && std::isfinite(roots[i]) ? roots[i] : obs.v[po.begin + i];
+          double ps[3], lever[3];
+          SensorPointOf(false, params[0], trig, static_cast<double>(obs.u[po.begin + i]), v, ps);
+          for (int k = 0; k < 3; ++k) {
+            lever[k] = base_from_sensor.R[3 * k] * ps[0] + base_from_sensor.R[3 * k + 1] * ps[1] +
+                       base_from_sensor.R[3 * k + 2] * ps[2];
+          }
+          const Eigen::Vector3d g = -a.segment<3>(kPlateOffset);
+          Eigen::Matrix<double, 6, 1> eta;
+          eta << g, Eigen::Vector3d(lever[0], lever[1], lever[2]).cross(g);
+          const double w2 = std::isfinite(s[i]) ? s[i] * s[i] : 0.0;
+          H += a * a.transpose();
+          Hs += w2 * a * a.transpose();
+          C += a * eta.transpose();
+          E += eta * eta.transpose();
+          Es += w2 * eta * eta.transpose();
+          Jr += a * r[i];
+          JtG += a * g.transpose();
+        }
+        Jit += JtG * JtG.transpose();
+      }
+      const ScanInformation& si = sums.scans[scan];
+      auto expect = [&](const Eigen::MatrixXd& got, const Eigen::MatrixXd& want, const char* what) {
+        ASSERT_EQ(got.rows(), want.rows());
+        ASSERT_EQ(got.cols(), want.cols());
+        double worst = 0.0;
+        for (Eigen::Index i = 0; i < want.rows(); ++i) {
+          for (Eigen::Index j = 0; j < want.cols(); ++j) {
+            const double scale = std::sqrt(std::abs(want(i, i < want.cols() ? i : 0)) *
+                                           std::abs(want(j < want.rows() ? j : 0, j)));
+            const double tol = 1e-10 * scale + 1e-300;
+            worst = std::max(worst, std::abs(got(i, j) - want(i, j)) / tol);
+          }
+        }
+        EXPECT_LE(worst, 1.0) << what << (detection ? " detection" : " height") << " scan " << scan;
+      };
+      expect(si.H, H, "H");
+      expect(si.Hs, Hs, "Hs");
+      expect(si.E, E, "E");
+      expect(si.Es, Es, "Es");
+      expect(si.Jit, Jit, "Jit");
+      // J^T eta and J^T r against sqrt(H_aa E_bb), sqrt(H_aa sum r^2).
+      for (int a = 0; a < P; ++a) {
+        for (int b = 0; b < 6; ++b) {
+          EXPECT_LE(std::abs(si.C(a, b) - C(a, b)), 1e-10 * std::sqrt(H(a, a) * E(b, b)) + 1e-300)
+              << ParamName(a) << " eta " << b;
+        }
+        EXPECT_LE(std::abs(si.Jr[a] - Jr[a]), 1e-10 * std::sqrt(H(a, a) * si.sum_sq) + 1e-300)
+            << ParamName(a);
+      }
+    }
+    EXPECT_EQ(sums.pulled, pulled);
+    for (int a = 0; a < P; ++a) {
+      for (int b = 0; b < P; ++b) {
+        EXPECT_LE(std::abs(sums.O(a, b) - O(a, b)), 1e-10 * std::sqrt(O(a, a) * O(b, b)) + 1e-300)
+            << ParamName(a) << ", " << ParamName(b);
+      }
+    }
+    if (detection) EXPECT_GT(pulled, 0u);  // Huber's c of 4 um pulls some points
   }
 }
 

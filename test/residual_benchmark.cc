@@ -7,13 +7,16 @@
 #include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 
+#include <Eigen/QR>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "model/simulator.h"
 #include "solver/observations.h"
 #include "solver/point_residual.h"
 #include "solver/profile_cost.h"
+#include "solver/triangular_factor.h"
 #include "test/small_simulation.h"
 
 namespace lpcal {
@@ -126,6 +129,40 @@ BENCHMARK(BM_CeresEvaluate)
     ->ArgNames({"per_point", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The triangular factor of one profile's block (650 rows; 19 columns: the compressed cost's
+// [J_m | r], 28: the covariance's [J_q | L | r]): Eigen's HouseholderQR of the whole block
+// against solver/triangular_factor.h's chunks, side by side. Items: rows.
+Eigen::MatrixXd RandomBlock(int rows, int cols) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd a(rows, cols);
+  for (int j = 0; j < cols; ++j) {
+    for (int i = 0; i < rows; ++i) a(i, j) = normal(rng);
+  }
+  return a;
+}
+void BM_EigenHouseholderQR(benchmark::State& state) {
+  const Eigen::MatrixXd a = RandomBlock(650, static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+    benchmark::DoNotOptimize(qr.matrixQR().data());
+  }
+  state.SetItemsProcessed(state.iterations() * a.rows());
+}
+void BM_TriangularFactor(benchmark::State& state) {
+  const Eigen::MatrixXd a = RandomBlock(650, static_cast<int>(state.range(0)));
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = a;
+  TriangularFactor f(static_cast<int>(a.cols()));
+  for (auto _ : state) {
+    f.Reset(static_cast<int>(a.cols()));
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) f.AddRow(rows.row(i).data());
+    benchmark::DoNotOptimize(f.R().data());
+  }
+  state.SetItemsProcessed(state.iterations() * a.rows());
+}
+BENCHMARK(BM_EigenHouseholderQR)->Arg(19)->Arg(28)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TriangularFactor)->Arg(19)->Arg(28)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace lpcal
