@@ -512,7 +512,9 @@ TEST(CovarianceTest, TwistFormSumsEqualThePerPointDefinitions) {
             << ParamName(a) << ", " << ParamName(b);
       }
     }
-    if (detection) EXPECT_GT(pulled, 0u);  // Huber's c of 4 um pulls some points
+    if (detection) {
+      EXPECT_GT(pulled, 0u);  // Huber's c of 4 um pulls some points
+    }
   }
 }
 
