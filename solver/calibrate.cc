@@ -163,15 +163,18 @@ namespace {
 // smallest blend is the exact plate to within a few micrometres of height) and its residual
 // form (Powell's merit is the height deviation).
 void AddUncertainty(const ScanSet& scans, const Observations& obs,
-                    const CalibrationOptions& options, CalibrationResult* result) {
+                    const CalibrationOptions& options, const FinalStageRows& rows,
+                    CalibrationResult* result) {
   const ResidualForm form = options.method == SolverMethod::kPowell
                                 ? ResidualForm::kHeight
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
   const PointLoss loss = FinalStageLoss(options, *result);
+  // LM's final stage in the detection form: its roots the starts of the Newton here.
+  const bool own_rows = options.method == SolverMethod::kLm && form == ResidualForm::kDetection;
   const InformationSums sums =
       AccumulateInformation(obs, result->values, options.plate, surface, loss, form,
-                            options.uncertainty, options.lm.threads);
+                            options.uncertainty, options.lm.threads, own_rows ? &rows : nullptr);
   // The gauge held by the solve, searched again at the solution (solver/gauge.h): the held
   // parameters still on an exactly null direction leave the covariance.
   ParamFlags free = options.optimize;
@@ -313,7 +316,7 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   if (options.uncertainty.enabled && outcome.usable && !result.cancelled &&
       std::isfinite(dev.gate_mm)) {
     const Clock::time_point tu = Clock::now();
-    AddUncertainty(scans, obs, options, &result);
+    AddUncertainty(scans, obs, options, outcome.final_rows, &result);
     result.seconds_uncertainty = SecondsSince(tu);
   }
   for (const GaugeHold& h : result.gauge) {

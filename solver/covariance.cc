@@ -52,14 +52,19 @@ struct ProfileEvaluation {
   }
 };
 
+// `rows` (non-empty, the detection form): the final stage's roots, the Newton starts.
 void EvaluateProfile(const Observations& obs, const ProfileObservation& po,
                      const PlateGeometry& plate, const PlateSurface& surface, ResidualForm form,
-                     const double* const parameters[3], bool with_slopes, ProfileEvaluation* out) {
+                     const double* const parameters[3], bool with_slopes, ProfileEvaluation* out,
+                     const FinalStageRows* rows = nullptr) {
   const int n = static_cast<int>(po.end - po.begin);
   const bool detection = form == ResidualForm::kDetection;
   out->scales.resize(n);
   const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(
       obs, po, plate, surface, PointLoss::Squared(), detection ? out->scales.data() : nullptr));
+  if (detection && rows != nullptr && !rows->empty()) {
+    cost->WarmStart(rows->roots.data() + po.begin);
+  }
   if (detection || with_slopes) cost->DetectionScales(parameters, out->scales.data());
   out->r.resize(n);
   out->j0.resize(n, kNumIntrinsics);
@@ -153,7 +158,8 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
                     const ParamVector& values, const PlateGeometry& plate,
                     const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
                     const std::array<bool, kNumPlateTolerances>& tolerances,
-                    const UncertaintyOptions& options, ScanSums* out) {
+                    const UncertaintyOptions& options, const FinalStageRows* final_rows,
+                    ScanSums* out) {
   const double* intr = values.data() + kIntrinsicOffset;
   const double* he = values.data() + kHandEyeOffset;
   const double* pl = values.data() + kPlateOffset;
@@ -210,7 +216,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     const size_t in_scan = profile_in_scan++;
     const ProfileObservation& po = obs.profiles[k];
     const int n = static_cast<int>(po.end - po.begin);
-    EvaluateProfile(obs, po, plate, surface, form, parameters, true, &pe);
+    EvaluateProfile(obs, po, plate, surface, form, parameters, true, &pe, final_rows);
     // dr/dg of the stated plate tolerances, by central differences (same scales s_i).
     std::array<std::vector<double>, kNumPlateTolerances> dr_dg;
     for (int g = 0; g < kNumPlateTolerances; ++g) {
@@ -322,8 +328,10 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
                                       const PointLoss& loss, ResidualForm form,
-                                      const UncertaintyOptions& options, int threads) {
+                                      const UncertaintyOptions& options, int threads,
+                                      const FinalStageRows* rows) {
   CHECK(loss.kind != PointLoss::Kind::kCauchy) << "no final-stage covariance under Cauchy";
+  CHECK(rows == nullptr || rows->empty() || rows->roots.size() == obs.NumPoints());
   const std::array<bool, kNumPlateTolerances> tolerances = {options.u_plate_pitch_mm > 0.0,
                                                             options.u_plate_depth_mm > 0.0,
                                                             options.u_plate_flatness_mm > 0.0};
@@ -337,7 +345,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
       [&](size_t begin, size_t end) {
         for (size_t s = begin; s < end; ++s) {
           AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances, options,
-                         &per_scan[s]);
+                         rows, &per_scan[s]);
         }
       },
       1);  // one scan per chunk: 15 scans share the threads

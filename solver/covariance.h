@@ -217,13 +217,28 @@ struct CovarianceEstimate {
   Eigen::MatrixXd Correlation() const;
 };
 
+// What LM's final stage in the detection form leaves behind: the roots v^_i of its last
+// evaluation per point of the observations (NaN: none), at the parameters of its last
+// evaluation — the solution, or a rejected last step a tiny step from it. They are the
+// starts of the covariance's Newton at the solution: one step instead of the two or three
+// from the detections (model/column_root.h); the roots found, and so the scales at the
+// solution, are the same to Newton's tolerance. In float: a start needs no more (3e-5 px at
+// v ~ 500 px, below the 1e-4 px tolerance: still one step), 17 MB at full density instead of
+// 34. Empty: not available (the height form, Powell, plan, verify).
+struct FinalStageRows {
+  std::vector<float> roots;
+  bool empty() const { return roots.empty(); }
+};
+
 // H, B, ... over the final stage's points (see the header comment), with the final stage's
-// residual form (the detection form's scales taken at `values`) and loss: Gated(g), Huber(c)
-// or Squared (every point counts; Cauchy is not a final stage's loss).
+// residual form (the detection form's scales taken at `values`; `rows`, when given, the
+// starts of the Newton there) and loss: Gated(g), Huber(c) or Squared (every point counts;
+// Cauchy is not a final stage's loss).
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
                                       const PointLoss& loss, ResidualForm form,
-                                      const UncertaintyOptions& options, int threads);
+                                      const UncertaintyOptions& options, int threads,
+                                      const FinalStageRows* rows = nullptr);
 
 // R alone (R^T R = J^T J over every kNumParams column, J the residuals' Jacobian with plain
 // squares, every point with a finite residual), over every `profile_stride`-th profile: what

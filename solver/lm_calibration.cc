@@ -127,6 +127,19 @@ std::vector<double> CalibrationProblem::Slopes(const PlateSurface& surface, int 
   return slopes;
 }
 
+std::vector<float> CalibrationProblem::RootsKept() const {
+  std::vector<float> roots(obs_.NumPoints(), std::nanf(""));
+  std::vector<double> profile;
+  for (size_t k = 0; k < profile_costs_.size(); ++k) {
+    if (!profile_costs_[k]) continue;
+    const ProfileObservation& p = obs_.profiles[k];
+    profile.resize(p.end - p.begin);
+    profile_costs_[k]->RootsKept(profile.data());
+    std::copy(profile.begin(), profile.end(), roots.begin() + p.begin);
+  }
+  return roots;
+}
+
 std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
                                                           const PointLoss& loss, int profile_stride,
                                                           bool extrinsics_only, ResidualForm form,
@@ -161,10 +174,12 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
                            Block{plate(), kPlateOffset, kPoseSize}};
   const std::vector<std::vector<int>> held =
       HeldColumns(options_.optimize, extrinsics_only, hold_hand_eye_rotation);
+  profile_costs_.assign(obs_.profiles.size(), nullptr);
   for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
     const ProfileObservation& p = obs_.profiles[k];
     ProfileCost* profile = ProfileCost::Of(obs_, p, options_.plate, surface, loss,
                                            detection ? scales_.data() + p.begin : nullptr);
+    profile_costs_[k] = profile;
     if (detection && !kept.empty()) profile->KeepRoots(at, kept.data() + p.begin);
     ceres::CostFunction* cost = profile;
     if (options_.lm.compress_jacobian) cost = new CompressedCost(cost, held);
@@ -343,6 +358,14 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
 
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem.get(), &summary);
+  // The roots of the final stage's last evaluation, the starts of the covariance's Newton at
+  // its solution (solver/covariance.h, FinalStageRows).
+  if (ls.is_final && ls.form == ResidualForm::kDetection && !obs.sensor_xz &&
+      ls.profile_stride == 1) {
+    outcome->final_rows.roots = cp->RootsKept();
+  } else if (ls.is_final) {
+    outcome->final_rows = FinalStageRows();
+  }
   stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   stage.termination = ceres::TerminationTypeToString(summary.termination_type);
   stage.message = summary.message;

@@ -76,6 +76,11 @@ class CalibrationProblem {
   std::vector<double> Slopes(const PlateSurface& surface, int profile_stride = 1,
                              std::vector<double>* roots = nullptr) const;
 
+  // The roots kept by the costs of the last Build()'s problem (while it lives), per point of
+  // obs_ (NaN where none, or in the profiles it skipped): the roots of its last evaluation.
+  // (In float: FinalStageRows, solver/covariance.h.)
+  std::vector<float> RootsKept() const;
+
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }
   double* intrinsics() { return values_.data() + kIntrinsicOffset; }
@@ -88,6 +93,8 @@ class CalibrationProblem {
   const CalibrationOptions& options_;
   ParamVector values_;
   std::vector<double> scales_;  // per point of obs_, the detection form's s_i
+  // The last Build()'s profile costs (owned by its problem), per profile; nullptr: skipped.
+  std::vector<const ProfileCost*> profile_costs_;
 };
 
 // One stage of the plan (the header's list), as data.

@@ -47,6 +47,9 @@ struct MethodOutcome {
   // The reported DEV (exact plate, the configuration's gate) at `values`, when the method
   // computed it there (LM, after its last stage); else the orchestrator computes it.
   std::optional<DevSummary> dev;
+  // LM's final stage in the detection form: the roots of its last evaluation
+  // (solver/covariance.h, FinalStageRows); empty otherwise.
+  FinalStageRows final_rows;
   int iterations = 0;
   long evaluations = 0;
   long jacobian_evaluations = 0;

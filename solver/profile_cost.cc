@@ -4,6 +4,7 @@
 #include <glog/logging.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -103,6 +104,11 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
         PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
     for (int i = 0; i < n_; ++i) {
       const DetectionRow row = Row(intrinsics, trig, plate_from_sensor, i, reuse);
+      double dr_dd;
+      if (row.rooted) {  // d_i = s_i (v_i - v^_i): the Newton remainder left out (the header)
+        loss_.AtSlope(row.slope).Apply(row.offset, &residuals[i], &dr_dd);
+        continue;
+      }
       double p[3];
       if (x_) {
         SensorPointFromXz(intrinsics, x_[i], row.v, p);
@@ -110,7 +116,6 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
         SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, p);
       }
       Apply(plate_from_sensor, p, p);
-      double dr_dd;
       loss_.AtSlope(row.slope).Apply(row.offset + row.factor * PlateDeviation(plate_, p, surface_),
                                      &residuals[i], &dr_dd);
     }
@@ -253,6 +258,7 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
     root_slope_[i] = root.slope;
   }
   if (!root.found) return row;
+  row.rooted = true;
   row.v = root.v;
   row.slope = scale_[i];
   row.factor = scale_[i] / root.slope;
@@ -266,6 +272,24 @@ void ProfileCost::KeepRoots(double const* const* parameters, const double* roots
   for (int i = 0; i < n_; ++i) {
     root_v_[i] = roots[i];
     root_slope_[i] = std::isfinite(roots[i]) ? scale_[i] : std::nan("");
+  }
+}
+
+void ProfileCost::RootsKept(double* roots) const {
+  for (int i = 0; i < n_; ++i) roots[i] = roots_kept_ ? root_v_[i] : std::nan("");
+}
+
+void ProfileCost::WarmStart(const float* roots) const {
+  if (scale_ == nullptr || x_ != nullptr) return;
+  const double none = std::nan("");
+  // NaN parameters: never the same as an evaluation's (SameRootParameters), so only a start.
+  double at[kNumIntrinsics + 2 * kPoseSize];
+  std::fill(at, at + kNumIntrinsics + 2 * kPoseSize, none);
+  const double* blocks[3] = {at, at + kNumIntrinsics, at + kNumIntrinsics + kPoseSize};
+  SameRootParameters(blocks);
+  for (int i = 0; i < n_; ++i) {
+    root_v_[i] = roots[i];
+    root_slope_[i] = std::nan("");
   }
 }
 
@@ -288,8 +312,13 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
       scales[i] = parameters[0][kSZ] * (ref.v[0] * R[2] + ref.v[1] * R[5] - R[8]);
       continue;
     }
-    const ColumnRoot root =
-        FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor, u_[i], v_[i]);
+    // From the roots kept (a warm start, WarmStart), else from the detection.
+    const double start = roots_kept_ && std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
+    ColumnRoot root = FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor,
+                                     u_[i], v_[i], start);
+    if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
+      root = FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor, u_[i], v_[i]);
+    }
     scales[i] = root.found ? root.slope : std::nan("");
     if (roots) roots[i] = root.found ? root.v : std::nan("");
     if (keep) {  // the roots at these parameters, for an evaluation at them (the header)

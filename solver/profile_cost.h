@@ -12,10 +12,19 @@
 // sigma_v^2. The detection form measures the deviation along v instead:
 //   v^_i(p)   the model's row for column u_i (model/column_root.h): e(p; u_i, v^_i) = 0
 //   d_i = s_i (v_i - v^_i(p)) + (s_i / e'_i) e(p; u_i, v^_i)       (the second term is the
-//             last Newton correction, ~1e-11 mm, kept so that value and slope agree)
+//             Newton remainder at the root found: second order in Newton's last step)
 //   dd_i/dp = (s_i / e'_i) de/dp at (u_i, v^_i),   e'_i = de/dv there     (implicit function)
 //   r_i = sign(d_i) sqrt(rho_i(d_i^2))   (rho_i: the loss at point i's slope s_i: Huber's
 //             per-point scale, solver/point_loss.h)
+// The Jacobian's evaluation keeps the remainder (its Jets are evaluated at v^_i anyway); an
+// evaluation of the residuals alone leaves it out, d_i = s_i (v_i - v^_i), and so costs one
+// evaluation of the chain less per point (the residual evaluations of the final stage 1.2 ->
+// 0.xx s at full density, docs/benchmarks.md). What that changes, measured on the full-density
+// detection-only simulation (seed 1) in its final stage: the remainder's mean magnitude
+// 3e-13 to 2e-12 mm (1e-14 at the last step), its largest 1.4e-8 mm (a groove corner of the
+// 5 um blend, where e'' is large), and the cost it moves, sum d_i (remainder), 1e-12 to
+// 3e-9 mm^2 — against a cost of 4,800 mm^2 and LM's function tolerance of 1e-9 of it
+// (4.8e-6 mm^2): three orders of magnitude below any decision LM takes on it.
 // d_i = s_i delta_i at the true parameters: linear in the detection noise delta_i, so the
 // estimating equation has zero mean and the estimate no errors-in-variables bias. s_i = e'
 // at the stage's start values (DetectionScales), fixed during the stage, makes d_i ~ e_i in
@@ -109,12 +118,19 @@ class ProfileCost : public ceres::CostFunction {
   // root is found: the scales of the detection form. sensor_xz: s_i = de/dz (1; the weight
   // of the noise of z in the covariance, solver/covariance.h; no detection form).
   // A detection-form cost keeps the roots found here for its next evaluation (the header);
-  // `roots` (if given) receives them, v^_i per point (NaN where none).
+  // `roots` (if given) receives them, v^_i per point (NaN where none). Newton starts from the
+  // roots kept, if any (WarmStart, or an evaluation before), else from the detections.
   void DetectionScales(double const* const* parameters, double* scales,
                        double* roots = nullptr) const;
   // The roots v^_i at `parameters` found elsewhere (DetectionScales of another cost of the
   // same points and surface), kept as this cost's own (detection form; else ignored).
   void KeepRoots(double const* const* parameters, const double* roots) const;
+  // The roots kept (v^_i at the parameters of the last evaluation; NaN where none or none
+  // kept: the height form) into `roots` (n values).
+  void RootsKept(double* roots) const;
+  // Roots found elsewhere as the start of the next evaluation's Newton (at parameters other
+  // than those they were found at: a warm start, never reused as they are; detection form).
+  void WarmStart(const float* roots) const;
 
  private:
   // Where point i is evaluated: its row, and d = offset + factor * e there (height form:
@@ -124,6 +140,7 @@ class ProfileCost : public ceres::CostFunction {
     double offset = 0.0;
     double factor = 1.0;
     double slope = std::nan("");  // s_i (detection form), for a standardized loss
+    bool rooted = false;          // the detection form at a root found
   };
   // Residuals and, where not nullptr, J over the intrinsics and the twist form's G and T.
   bool EvaluateRows(double const* const* parameters, double* residuals, double* j_intrinsics,
