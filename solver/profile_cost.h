@@ -18,8 +18,8 @@
 //             per-point scale, solver/point_loss.h)
 // The Jacobian's evaluation keeps the remainder (its Jets are evaluated at v^_i anyway); an
 // evaluation of the residuals alone leaves it out, d_i = s_i (v_i - v^_i), and so costs one
-// evaluation of the chain less per point (the residual evaluations of the final stage 1.2 ->
-// 0.xx s at full density, docs/benchmarks.md). What that changes, measured on the full-density
+// evaluation of the chain less per point (the final stage's three residual evaluations at full
+// density 1.2 -> 0.9 s, docs/benchmarks.md). What that changes, measured on the full-density
 // detection-only simulation (seed 1) in its final stage: the remainder's mean magnitude
 // 3e-13 to 2e-12 mm (1e-14 at the last step), its largest 1.4e-8 mm (a groove corner of the
 // 5 um blend, where e'' is large), and the cost it moves, sum d_i (remainder), 1e-12 to

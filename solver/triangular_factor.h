@@ -15,10 +15,13 @@
 // relative to that column); it differs from Eigen's HouseholderQR of A only by rounding and
 // the signs of its rows, which R^T R does not see.
 //
-// Why chunks: Eigen's HouseholderQR of a 650 x 19 block sweeps the whole block (99 kB, beyond
-// the 48 kB first-level cache) twice per column; a chunk of kChunkRows x 28 doubles (14 kB)
-// stays in the first-level cache through its K columns. The flops are the same, 2 n K^2.
-// Measured: docs/benchmarks.md ("The triangular factor").
+// Why rows one at a time: the callers build A's rows from the inner Jacobian as they go, so
+// no n x K block is allocated, copied and touched (Eigen's HouseholderQR copies its input).
+// The flops are Householder's, 2 n K^2; the time is Eigen's or a little less (Google
+// Benchmark, test/residual_benchmark.cc, 650 rows, median of 3: 13 columns 23.3 us against
+// Eigen's 27.2, 19 columns 46.3 against 51.2, 28 columns 92.8 against 99.6). Both run near
+// the SSE2 build's peak; the gain of issue 14 is in having fewer columns (the twist form,
+// solver/compressed_cost.h), not in this loop.
 #ifndef LPCAL_SOLVER_TRIANGULAR_FACTOR_H_
 #define LPCAL_SOLVER_TRIANGULAR_FACTOR_H_
 

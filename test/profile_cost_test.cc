@@ -272,6 +272,65 @@ TEST(ProfileCostTest, DetectionFormMatchesReference) {
   }
 }
 
+// Roots handed from one cost to another (RootsKept, WarmStart: the final stage's to the
+// covariance's, solver/covariance.h) start Newton near the root: the roots and scales found
+// are those of a cold start from the detections, to Newton's tolerance. The start is the
+// roots at parameters 1e-3 mm / 1e-4 deg away (a last rejected step's size), in float as they
+// are handed over. Tolerances: the root to 1e-8 px (Newton's error after its last step is
+// ~(e''/2e') dv^2 with |dv| < 1e-4 px, model/column_root.h; measured worst 6e-11 px at both
+// blends); the scale is e' at the last iterate, within 1e-4 px of the root for either start,
+// so the two differ by up to |e''| 1e-4 px: 1e-4 relative (measured worst 1.3e-6). A wrong
+// root (another groove wall) differs by whole pixels, a wrong slope by its size.
+TEST(ProfileCostTest, WarmStartedRootsAreTheColdOnes) {
+  Fixture f;
+  const int n = static_cast<int>(f.u.size());
+  for (double blend : {0.3, 0.005}) {
+    const double* at[3] = {f.params.data(), f.params.data() + kHandEyeOffset,
+                           f.params.data() + kPlateOffset};
+    ParamVector near = f.params;
+    near[kXSZ] += 1e-3;
+    near[kRZBR] += 1e-4;
+    const double* at_near[3] = {near.data(), near.data() + kHandEyeOffset,
+                                near.data() + kPlateOffset};
+    std::vector<double> s_cold(n), r_cold(n), s_near(n), r_near(n), kept(n);
+    ProfileCost cold(f.plate, f.pose, f.u.data(), f.v.data(), n, blend, PointLoss::Squared(),
+                     s_cold.data());
+    cold.DetectionScales(at, s_cold.data(), r_cold.data());
+    ProfileCost last(f.plate, f.pose, f.u.data(), f.v.data(), n, blend, PointLoss::Squared(),
+                     s_near.data());
+    last.DetectionScales(at_near, s_near.data(), r_near.data());
+    last.RootsKept(kept.data());
+    std::vector<float> handed(n);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_TRUE(kept[i] == r_near[i] || (std::isnan(kept[i]) && std::isnan(r_near[i]))) << i;
+      handed[i] = static_cast<float>(kept[i]);
+    }
+    std::vector<double> s_warm(n), r_warm(n);
+    ProfileCost warm(f.plate, f.pose, f.u.data(), f.v.data(), n, blend, PointLoss::Squared(),
+                     s_warm.data());
+    warm.WarmStart(handed.data());
+    warm.DetectionScales(at, s_warm.data(), r_warm.data());
+    double worst_root = 0.0, worst_scale = 0.0;
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(std::isfinite(r_cold[i]), std::isfinite(r_warm[i])) << i;
+      if (!std::isfinite(r_cold[i])) continue;
+      worst_root = std::max(worst_root, std::abs(r_warm[i] - r_cold[i]));
+      worst_scale = std::max(worst_scale, std::abs(s_warm[i] / s_cold[i] - 1.0));
+    }
+    EXPECT_LE(worst_root, 1e-8) << "blend " << blend;
+    EXPECT_LE(worst_scale, 1e-4) << "blend " << blend;
+    // And an evaluation at `at` from the warm roots gives the cold one's residuals.
+    std::vector<double> res_cold(n), res_warm(n);
+    ASSERT_TRUE(cold.Evaluate(at, res_cold.data(), nullptr));
+    ASSERT_TRUE(warm.Evaluate(at, res_warm.data(), nullptr));
+    for (int i = 0; i < n; ++i) {
+      // Both costs carry their own scales (cold's and warm's, 1e-4 apart at most) into
+      // d = s (v - v^): 1e-4 of d, plus the roots' 1e-8 px times ~0.4 mm/px.
+      EXPECT_NEAR(res_warm[i], res_cold[i], 1e-8 + 1e-4 * std::abs(res_cold[i])) << i;
+    }
+  }
+}
+
 // GradientChecker on the detection form: central differences re-solve every root, so this
 // checks the implicit derivative (s / e') de/dp against the residual itself.
 TEST(ProfileCostTest, DetectionFormGradientChecker) {

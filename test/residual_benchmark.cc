@@ -161,8 +161,8 @@ void BM_TriangularFactor(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * a.rows());
 }
-BENCHMARK(BM_EigenHouseholderQR)->Arg(19)->Arg(28)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TriangularFactor)->Arg(19)->Arg(28)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EigenHouseholderQR)->Arg(13)->Arg(19)->Arg(28)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TriangularFactor)->Arg(13)->Arg(19)->Arg(28)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace lpcal
