@@ -1,5 +1,5 @@
 // A residual block of many residuals handed to Ceres in compressed form: the same
-// Levenberg–Marquardt steps, cost and model cost, from m + 1 rows instead of n.
+// Levenberg–Marquardt steps, cost and model cost, from m + 1 rows (or fewer) instead of n.
 //
 // The inner cost (one profile, solver/profile_cost.h) has n residuals r (n ~ 650) and a
 // Jacobian J over its parameter blocks; only m of J's columns matter (the free ones: a
@@ -17,27 +17,29 @@
 // 606 MB, at full density; 6,390 x 19 here). D = diag(J^T J) (Jacobi scaling and LM's
 // damping) is the same too.
 //
-// F: the triangular factor of A by Householder QR (A = Q F; solver/triangular_factor.h, its
-// rows a chunk at a time), after scaling A's columns to unit norm (F = R S with S the norms:
-// QR's rounding is then relative to each column, not to the largest).
+// F: the triangular factor of A by Householder QR (A = Q F; solver/triangular_factor.h, the
+// rows added one at a time), after scaling A's columns to unit norm (F = R S with S the
+// norms: QR's rounding is then relative to each column, not to the largest). A factor of the
+// Gram matrix itself (a pivoted LDL^T of A^T A) was tried first: it reproduces A^T A to
+// rounding, yet on the full-density detection-only simulation LM then needed 44 iterations
+// instead of 16 and ended on the parameter tolerance, not the function tolerance — near the
+// optimum J^T r is ~1e-4 of |J| |r| and a factor of the Gram matrix resolves it no better
+// than eps |A^T A|; QR of A keeps it to eps |J| |r| and gave the same 16 iterations, the same
+// DEV to 1e-15 mm (docs/benchmarks.md). It is also the faster here: Eigen's QR of a 650 x 28
+// block took about a quarter of the time of its product A^T A (107 against 398 us, SSE2
+// build, a microbenchmark on this machine). An exactly null direction of J stays at QR's
+// floor in F too, but the covariance keeps its own factor of every point's row
+// (solver/covariance.h).
 //
 // Twist form (the inner cost a ProfileCost with more than six free pose columns). A
 // profile's pose columns are J_pose = G T (solver/profile_cost.h: G the n x 6 twist rows, T
-// the profile's 6 x 12 map), so with
+// the profile's 6 x 12 map; not the Gram matrix above), so with
 //   A' = [J_intr,m | G | r] = Q F'   (m_intr + 6 + 1 columns),
 //   A  = [J_intr,m | J_pose,m | r] = A' diag(I, T_m, 1) = Q F' diag(I, T_m, 1),
 // F = F' diag(I, T_m, 1) ((m_intr + 7) x (m + 1), no longer triangular) has F^T F = A^T A as
 // before: Ceres sees m_intr + 7 rows per profile (13 with 6 free intrinsics and 12 free pose
-// numbers, in place of 19), and the QR's 2 n K^2 flops fall by (13/19)^2. A factor of G itself (a
-// pivoted LDL^T of A^T A) was tried first: it reproduces G to rounding, yet on the full-density
-// detection-only simulation LM then needed 44 iterations instead of 16 and ended on the parameter
-// tolerance, not the function tolerance — near the optimum J^T r is ~1e-4 of |J| |r| and a factor
-// of the Gram matrix resolves it no better than eps |G|; QR of A keeps it to eps |J| |r| and gave
-// the same 16 iterations, the same DEV to 1e-15 mm (docs/benchmarks.md). It is also the faster
-// here: Eigen's QR of a 650 x 28 block took about a quarter of the time of its product A^T A (107
-// against 398 us, SSE2 build, a microbenchmark on this machine). An exactly null direction of J
-// stays at QR's floor in F too, but the covariance keeps its own QR of every point's row
-// (solver/covariance.h).
+// numbers, in place of 19), and the QR's 2 n K^2 flops fall by (13/19)^2 (docs/benchmarks.md,
+// "Fewer columns": the compressed Jacobian 0.61 -> 0.52 s at full density).
 //
 // An evaluation without Jacobians (a candidate step's cost) computes the n residuals and
 // returns r~ = (|r|, 0, ..., 0): the same cost, no factorization. Ceres' per-residual output
