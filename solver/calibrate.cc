@@ -170,11 +170,11 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
   const PointLoss loss = FinalStageLoss(options, *result);
-  // LM's final stage in the detection form: its roots the starts of the Newton here.
-  const bool own_rows = options.method == SolverMethod::kLm && form == ResidualForm::kDetection;
+  // LM's final stage in the detection form: its roots the starts of the Newton here (empty
+  // for Powell and the height form).
   const InformationSums sums =
       AccumulateInformation(obs, result->values, options.plate, surface, loss, form,
-                            options.uncertainty, options.lm.threads, own_rows ? &rows : nullptr);
+                            options.uncertainty, options.lm.threads, &rows);
   // The gauge held by the solve, searched again at the solution (solver/gauge.h): the held
   // parameters still on an exactly null direction leave the covariance.
   ParamFlags free = options.optimize;

@@ -145,20 +145,18 @@ bool CompressedCost::Evaluate(double const* const* parameters, double* residuals
   // Ceres' Jacobian: F's columns (twist form: the pose columns F_G T).
   Eigen::MatrixXd pose;  // rows x 12, twist form
   if (twist_) pose = f.middleCols(active_[0].size(), ProfileCost::kTwistSize) * w.map;
-  int col = 0;
+  int col = 0;  // F's column of the next active column factored directly
   for (size_t b = 0; b < sizes.size(); ++b) {
-    if (jacobians[b] == nullptr) {
-      if (!twist_ || b == 0) col += static_cast<int>(active_[b].size());
-      continue;
-    }
+    const bool via_twist = twist_ && b > 0;
     double* jb = jacobians[b];
-    std::fill(jb, jb + static_cast<size_t>(rows) * sizes[b], 0.0);
+    if (jb != nullptr) std::fill(jb, jb + static_cast<size_t>(rows) * sizes[b], 0.0);
     for (int c : active_[b]) {
+      const int fc = via_twist ? -1 : col++;
+      if (jb == nullptr) continue;
       for (int i = 0; i < rows; ++i) {
         jb[static_cast<size_t>(i) * sizes[b] + c] =
-            twist_ && b > 0 ? pose(i, (b - 1) * kPoseSize + c) : f(i, col);
+            via_twist ? pose(i, (b - 1) * kPoseSize + c) : f(i, fc);
       }
-      if (!twist_ || b == 0) ++col;
     }
   }
   return true;

@@ -405,21 +405,29 @@ Eigen::MatrixXd SquareRootInformation(const Observations& obs, const ParamVector
   const size_t stride = static_cast<size_t>(profile_stride);
   // One R per profile used (in parallel), then stacked in profile order: the same R on any
   // thread count.
+  // Per profile in the twist form (AccumulateScan): the factor F' of its rows [J_intr | G],
+  // then F' E over every column.
+  std::vector<int> intr(kNumIntrinsics);
+  for (int c = 0; c < kNumIntrinsics; ++c) intr[c] = kIntrinsicOffset + c;
+  const int Kr = kNumIntrinsics + ProfileCost::kTwistSize;
   std::vector<Eigen::MatrixXd> per_profile(obs.profiles.size());
   ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
     ProfileEvaluation pe;
+    TriangularFactor factor(Kr);
+    std::vector<double> row(Kr);
     for (size_t k = begin; k < end; ++k) {
       if (k % stride != 0) continue;
       const ProfileObservation& po = obs.profiles[k];
       const int n = static_cast<int>(po.end - po.begin);
       EvaluateProfile(obs, po, plate, surface, form, parameters, false, &pe);
-      Eigen::MatrixXd rows(n, P);
-      int used = 0;
+      factor.Reset(Kr);
       for (int i = 0; i < n; ++i) {
-        if (std::isfinite(pe.r[i])) rows.row(used++) = pe.Row(i).transpose();
+        if (!std::isfinite(pe.r[i])) continue;
+        for (int t = 0; t < kNumIntrinsics; ++t) row[t] = pe.j0(i, t);
+        for (int t = 0; t < ProfileCost::kTwistSize; ++t) row[kNumIntrinsics + t] = pe.twist(i, t);
+        factor.AddRow(row.data());
       }
-      per_profile[k] = Eigen::MatrixXd::Zero(P, P);
-      AppendRows(rows.topRows(used), &per_profile[k]);
+      per_profile[k] = factor.R() * TwistExpansion(intr, pe);
     }
   });
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(P, P);

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <vector>
 
 #include "model/column_root.h"
@@ -248,12 +249,7 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
     root.v = root_v_[i];
     root.slope = root_slope_[i];
   } else {
-    const double start = std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
-    root =
-        FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i], start);
-    if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
-      root = FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
-    }
+    root = RootFromKept(intrinsics, trig, plate_from_sensor, i);
     root_v_[i] = root.found ? root.v : std::nan("");
     root_slope_[i] = root.slope;
   }
@@ -264,6 +260,17 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
   row.factor = scale_[i] / root.slope;
   row.offset = scale_[i] * (v_[i] - root.v);
   return row;
+}
+
+ColumnRoot ProfileCost::RootFromKept(const double* intrinsics, const SensorTrig<double>& trig,
+                                     const Rigid3<double>& plate_from_sensor, int i) const {
+  const double start = roots_kept_ && std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
+  ColumnRoot root =
+      FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i], start);
+  if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
+    root = FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
+  }
+  return root;
 }
 
 void ProfileCost::KeepRoots(double const* const* parameters, const double* roots) const {
@@ -281,16 +288,11 @@ void ProfileCost::RootsKept(double* roots) const {
 
 void ProfileCost::WarmStart(const float* roots) const {
   if (scale_ == nullptr || x_ != nullptr) return;
-  const double none = std::nan("");
   // NaN parameters: never the same as an evaluation's (SameRootParameters), so only a start.
-  double at[kNumIntrinsics + 2 * kPoseSize];
-  std::fill(at, at + kNumIntrinsics + 2 * kPoseSize, none);
-  const double* blocks[3] = {at, at + kNumIntrinsics, at + kNumIntrinsics + kPoseSize};
-  SameRootParameters(blocks);
-  for (int i = 0; i < n_; ++i) {
-    root_v_[i] = roots[i];
-    root_slope_[i] = std::nan("");
-  }
+  std::fill(std::begin(root_parameters_), std::end(root_parameters_), std::nan(""));
+  root_v_.assign(roots, roots + n_);
+  root_slope_.assign(n_, std::nan(""));
+  roots_kept_ = true;
 }
 
 void ProfileCost::DetectionScales(double const* const* parameters, double* scales,
@@ -313,12 +315,7 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
       continue;
     }
     // From the roots kept (a warm start, WarmStart), else from the detection.
-    const double start = roots_kept_ && std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
-    ColumnRoot root = FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor,
-                                     u_[i], v_[i], start);
-    if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
-      root = FindColumnRoot(plate_, surface_, parameters[0], trig, plate_from_sensor, u_[i], v_[i]);
-    }
+    const ColumnRoot root = RootFromKept(parameters[0], trig, plate_from_sensor, i);
     scales[i] = root.found ? root.slope : std::nan("");
     if (roots) roots[i] = root.found ? root.v : std::nan("");
     if (keep) {  // the roots at these parameters, for an evaluation at them (the header)

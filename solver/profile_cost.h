@@ -71,6 +71,7 @@
 #include <string>
 #include <vector>
 
+#include "model/column_root.h"
 #include "model/plate.h"
 #include "model/pose.h"
 #include "model/profilometer.h"
@@ -148,6 +149,10 @@ class ProfileCost : public ceres::CostFunction {
   // `reuse`: the parameters are those of the roots kept (the header).
   DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
                    const Rigid3<double>& plate_from_sensor, int i, bool reuse) const;
+  // Point i's root at other parameters than the kept roots': Newton from its kept root (a
+  // warm start), else, or if that start loses it, from the detection v_i.
+  ColumnRoot RootFromKept(const double* intrinsics, const SensorTrig<double>& trig,
+                          const Rigid3<double>& plate_from_sensor, int i) const;
   // Whether the roots kept are at `parameters`; keeps them as the roots' parameters from now.
   bool SameRootParameters(double const* const* parameters) const;
 

@@ -16,11 +16,7 @@ void TriangularFactor::Reset(int columns) {
 
 void TriangularFactor::AddRows(const Eigen::MatrixXd& rows) {
   CHECK_EQ(rows.cols(), columns_);
-  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
-    double* c = chunk_.data() + pending_;
-    for (int j = 0; j < columns_; ++j) c[j * kChunkRows] = rows(i, j);
-    if (++pending_ == kChunkRows) Fold();
-  }
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) AddRow(&rows(i, 0), nullptr, rows.outerStride());
 }
 
 void TriangularFactor::Fold() {

@@ -37,14 +37,14 @@ class TriangularFactor {
   // R = 0 (K = columns), no rows pending.
   void Reset(int columns);
 
-  // Row i of A (K values), stored as given; `scale` (if given, K values) multiplies it
-  // column by column on the way in.
-  void AddRow(const double* row, const double* scale = nullptr) {
+  // Row i of A (K values at row[j * stride]), stored as given; `scale` (if given, K values)
+  // multiplies it column by column on the way in.
+  void AddRow(const double* row, const double* scale = nullptr, Eigen::Index stride = 1) {
     double* c = chunk_.data() + pending_;
     if (scale == nullptr) {
-      for (int j = 0; j < columns_; ++j) c[j * kChunkRows] = row[j];
+      for (int j = 0; j < columns_; ++j) c[j * kChunkRows] = row[j * stride];
     } else {
-      for (int j = 0; j < columns_; ++j) c[j * kChunkRows] = row[j] * scale[j];
+      for (int j = 0; j < columns_; ++j) c[j * kChunkRows] = row[j * stride] * scale[j];
     }
     if (++pending_ == kChunkRows) Fold();
   }

@@ -94,10 +94,10 @@ TEST(CompressedCost, ReproducesTheNormalEquationsOfTheFullBlock) {
 // poses free (12 columns: more than the twist's 6), so Ceres gets 6 + 6 + 1 rows, whose
 // products equal the full ProfileCost's over the active columns, J^T J, J^T r, |r|^2, in
 // either residual form. With the hand-eye held (6 pose columns) the direct form: m + 1 rows.
-// Tolerances: 1e-11 of the products' scale per entry (sqrt(G_ii G_jj)): the QR's backward
-// error is ~1e-14 there, and the twist map T carries the poses' columns through one more
-// product (|T| up to ~1e3 mm per rad against unit columns); a wrong map or a missing column
-// moves an entry by its whole size.
+// Tolerances: 1e-11 of the products' scale per entry (sqrt(G_ii G_jj)): measured 4.0e-15 at
+// most for J^T J and 3.1e-16 for J^T r; the twist map T carries the poses' columns through
+// one more product (|T| up to ~1e3 mm per rad against unit columns), so the room is wide; a
+// wrong map or a missing column moves an entry by its whole size.
 TEST(CompressedCost, TwistFormReproducesTheFullProfileBlock) {
   const SimulationOptions so = SmallSimulation("detection-only", 5);
   const SimulationOutput sim = Simulate(so);

@@ -404,7 +404,8 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
 // detection form's root v^_i). Height form with plain squares; detection form with a Huber c
 // small enough that some points are pulled. Tolerance 1e-10 of sqrt(X_aa X_bb) per entry:
 // two summation orders of ~10^3 terms, and a factor and its products between (the twist
-// form's F' X) — ~1e-13 measured; a wrong column or map moves an entry by its whole size.
+// form's F' X) — measured 6.5e-14 at most (the jitter's sum; H 2.0e-14, E 2.4e-14); a wrong
+// column or map moves an entry by its whole size.
 TEST(CovarianceTest, TwistFormSumsEqualThePerPointDefinitions) {
   SimulationOptions so = SmallSimulation("detection-only", 4);
   const SimulationOutput sim = Simulate(so);
@@ -478,12 +479,11 @@ TEST(CovarianceTest, TwistFormSumsEqualThePerPointDefinitions) {
       const ScanInformation& si = sums.scans[scan];
       auto expect = [&](const Eigen::MatrixXd& got, const Eigen::MatrixXd& want, const char* what) {
         ASSERT_EQ(got.rows(), want.rows());
-        ASSERT_EQ(got.cols(), want.cols());
+        ASSERT_EQ(got.cols(), want.rows());  // square: H, Hs, E, Es, Jit
         double worst = 0.0;
         for (Eigen::Index i = 0; i < want.rows(); ++i) {
           for (Eigen::Index j = 0; j < want.cols(); ++j) {
-            const double scale = std::sqrt(std::abs(want(i, i < want.cols() ? i : 0)) *
-                                           std::abs(want(j < want.rows() ? j : 0, j)));
+            const double scale = std::sqrt(std::abs(want(i, i)) * std::abs(want(j, j)));
             const double tol = 1e-10 * scale + 1e-300;
             worst = std::max(worst, std::abs(got(i, j) - want(i, j)) / tol);
           }

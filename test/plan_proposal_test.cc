@@ -88,8 +88,9 @@ TEST(PlanProposalTest, APredictionACalibrationConfirms) {
 // The arm model (robot_model "arm"): its cell error is shared by every scan, so the search
 // squares the sum of its scans' D_k (solver/plan_proposal.h). The std the search judged the
 // chosen plan by must then be the exact prediction's, from one accumulation over all its
-// scans together (the QR path against the summed sums: agreement to rounding, 1e-6 of the
-// std); a search that squared each scan's D_k apart would miss the cross terms between scans.
+// scans together (the QR path against the summed sums: measured 1.0e-10 of the std at most,
+// asserted 1e-6); a search that squared each scan's D_k apart would miss the cross terms
+// between scans.
 TEST(PlanProposalTest, TheArmsSharedErrorSumsAsOneAccumulation) {
   SmallProposal s;
   s.config.uncertainty.robot_model = RobotErrorModel::kArm;

@@ -30,8 +30,9 @@ Eigen::MatrixXd FactorOf(const Eigen::MatrixXd& a) {
 
 // R^T R against A^T A summed directly in long double (an independent computation), entry by
 // entry relative to sqrt(G_ii G_jj): Householder QR is backward stable column by column, so
-// the error is a few hundred ulp at most for 650 rows; 1e-13 leaves a factor ~50 of room and
-// is eleven orders below a missing row (which changes an entry by ~1/650 of itself).
+// the error stays within a few ulp (measured: 9e-16 at most, over 13, 19 and 28 columns);
+// 1e-13 leaves two orders of room and is ten below a missing row (which changes an entry by
+// ~1/650 of itself).
 void ExpectGram(const Eigen::MatrixXd& a, const Eigen::MatrixXd& r) {
   const int k = static_cast<int>(a.cols());
   for (int i = 0; i < k; ++i) {
@@ -59,7 +60,8 @@ TEST(TriangularFactor, ReproducesTheGramMatrixAndEigensFactor) {
     }
     ExpectGram(a, r);
     // Eigen's HouseholderQR of the whole block: the same R up to the signs of its rows
-    // (R is unique up to them for a full-rank A), to the same backward error.
+    // (R is unique up to them for a full-rank A), to the same backward error (measured:
+    // 2.5e-15 of a row's norm at most; 1e-12 against a wrong reflection's whole size).
     const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
     const Eigen::MatrixXd re = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
     for (int i = 0; i < cols; ++i) {
@@ -71,7 +73,8 @@ TEST(TriangularFactor, ReproducesTheGramMatrixAndEigensFactor) {
 
 // Fewer rows than columns (a short profile), a zero column and an exact copy (a held or
 // absent parameter, two parameters with the same effect): R^T R is still A^T A, the zero
-// column's diagonal exactly 0 and the copy's at the rounding floor of its column.
+// column's diagonal exactly 0 and the copy's at the rounding floor of its column (measured
+// 2.6e-16 of the column's norm; asserted below 1e-14).
 TEST(TriangularFactor, ShortAndRankDeficientBlocks) {
   const Eigen::MatrixXd shortblock = Block(5, 8, 1);
   ExpectGram(shortblock, FactorOf(shortblock));
