@@ -251,6 +251,7 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadList("blend_schedule_mm", &lm.blend_schedule_mm);
     s.ReadList("stage_profile_stride", &lm.stage_profile_stride);
     s.ReadInteger("min_stage_points", &lm.min_stage_points);
+    s.ReadInteger("max_stage_points", &lm.max_stage_points);
     s.ReadEnum("loss", &lm.loss);
     s.ReadEnum("final_stage_loss", &lm.final_stage_loss);
     s.ReadBool("final_stage_gated", &lm.final_stage_gated);
@@ -462,6 +463,7 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"blend_schedule_mm", o.lm.blend_schedule_mm},
                  {"stage_profile_stride", o.lm.stage_profile_stride},
                  {"min_stage_points", o.lm.min_stage_points},
+                 {"max_stage_points", o.lm.max_stage_points},
                  {"blur_schedule_mm", o.lm.blur_schedule_mm},
                  {"blur_profile_stride", o.lm.blur_profile_stride},
                  {"retry_with_hand_eye_rotation_held", o.lm.retry_with_hand_eye_rotation_held},

@@ -157,6 +157,7 @@ std::string CalibrationOptions::Check(bool require_free) const {
     }
   }
   if (lm.min_stage_points < 1) err << "solver.min_stage_points must be >= 1; ";
+  if (lm.max_stage_points < 1) err << "solver.max_stage_points must be >= 1; ";
   if (lm.blur_profile_stride < 1) err << "solver.blur_profile_stride must be >= 1; ";
   if (!(lm.huber_auto_factor > 0.0) || !(lm.huber_min_scale_mm > 0.0) ||
       !(lm.huber_scale_mm >= 0.0)) {

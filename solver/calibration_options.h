@@ -62,6 +62,14 @@ struct LmOptions {
   // 26 deg-off minimum below, at 16x8 (34,020 points) a stride of 3 did not.
   std::vector<int> stage_profile_stride = {16, 4, 1};
   int min_stage_points = 10000;
+  // A stage before the final one never takes more than this many points: its stride is
+  // raised until it does (as far as the two floors above allow). Those stages only bring the
+  // fit into the final stage's basin, which a few hundred thousand points locate as well as
+  // millions: at full density (4.2 M points) the 0.3 mm stage on every 15th profile instead
+  // of every 4th took 0.31 s instead of 1.10 s, and the final stage ended at the same
+  // solution within 0.010 std (docs/benchmarks.md, "A leaner kernel, capped wide stages").
+  // Below ~1.2 M points the strides above hold.
+  int max_stage_points = 300000;
   // Coarse stages before the blend stages: the box-blurred plate (model/plate.h) with these
   // half-widths, on every blur_profile_stride-th profile, intrinsics held (the coarse surface
   // has the wrong depth profile, the intrinsics must not adapt to it). The first, at half the

@@ -243,9 +243,15 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
   const size_t most =
       std::min<size_t>(obs.profiles.size() / (4 * model_params),
                        obs.NumPoints() / static_cast<size_t>(std::max(1, lm.min_stage_points)));
-  for (LmStage& s : plan) {
-    s.profile_stride = static_cast<int>(
-        std::max<size_t>(1, std::min<size_t>(std::max(1, s.profile_stride), most)));
+  // And no stage before the final one takes more than max_stage_points points (the
+  // stride's ceiling of N / max_stage_points, within the floors above).
+  const size_t n_points = obs.NumPoints();
+  const size_t cap = static_cast<size_t>(std::max(1, lm.max_stage_points));
+  const size_t at_least = (n_points + cap - 1) / cap;
+  for (size_t k = 0; k < plan.size(); ++k) {
+    size_t stride = static_cast<size_t>(std::max(1, plan[k].profile_stride));
+    if (k + 1 < plan.size()) stride = std::max(stride, at_least);
+    plan[k].profile_stride = static_cast<int>(std::max<size_t>(1, std::min(stride, most)));
   }
   LmStage& last = plan.back();
   last.is_final = true;

@@ -17,7 +17,8 @@
 // Before the first stage that frees the intrinsics, a free parameter on a (nearly) null
 // direction is held at its start value for the rest of the plan (solver/gauge.h).
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
-// or fewer than min_stage_points points. After every blend stage the plate's whole-pitch
+// or fewer than min_stage_points points, and raised where a stage before the final one would
+// take more than max_stage_points points. After every blend stage the plate's whole-pitch
 // shifts are searched (solver/pitch_shift.h). A failed fit runs again from the automatic
 // start, then, if the best still fails, from the same start with the rotation held first
 // (lm.retry_with_hand_eye_rotation_held); the best by the truncated score is kept

@@ -13,6 +13,7 @@
 #include "solver/covariance.h"
 #include "solver/data_checks.h"
 #include "solver/deviation.h"
+#include "solver/lm_calibration.h"
 #include "solver/simulation_config.h"
 #include "test/small_simulation.h"
 
@@ -23,6 +24,46 @@ double MaxAbs(const ParamVector& a, const ParamVector& b, std::initializer_list<
   double m = 0.0;
   for (int i : idx) m = std::max(m, std::abs(a[i] - b[i]));
   return m;
+}
+
+// `profiles` profiles of `points` points each (only the counts matter to the plan).
+Observations CountedObservations(size_t profiles, uint32_t points) {
+  Observations obs;
+  obs.u.assign(profiles * points, 0);
+  obs.v.assign(profiles * points, 0.0);
+  for (size_t k = 0; k < profiles; ++k) {
+    ProfileObservation p;
+    p.begin = static_cast<uint32_t>(k * points);
+    p.end = p.begin + points;
+    obs.profiles.push_back(p);
+  }
+  return obs;
+}
+
+std::vector<int> Strides(const std::vector<LmStage>& plan) {
+  std::vector<int> s;
+  for (const LmStage& st : plan) s.push_back(st.profile_stride);
+  return s;
+}
+
+// The stages' strides by hand (solver/calibration_options.h): the configured 16 (blur), 16,
+// 4, 1 (blend), lowered to at most min(profiles / (4 x 24), N / min_stage_points) and, before
+// the final stage, raised to at least ceil(N / max_stage_points).
+TEST(PlanLmStagesTest, StridesFollowTheFloorsAndTheCap) {
+  const CalibrationOptions options;
+  // Full density: 6,390 profiles x 659 = 4,211,010 points; the cap 300,000 asks for 15 at
+  // least (4,211,010 / 15 = 280,734), the floors allow 66.
+  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(6390, 659), options)),
+            (std::vector<int>{16, 16, 15, 1}));
+  // 53 profiles per scan (795, 523,905 points): the floor 795 / 96 = 8 lowers the 16s; the
+  // cap asks for 2 and leaves the 4.
+  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(795, 659), options)),
+            (std::vector<int>{8, 8, 4, 1}));
+  // A cap the floors do not allow: raised only as far as they let it (8), never the final.
+  CalibrationOptions capped = options;
+  capped.lm.max_stage_points = 1000;
+  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(795, 659), capped)),
+            (std::vector<int>{8, 8, 8, 1}));
 }
 
 struct SimRun {

@@ -325,6 +325,7 @@ TEST(ConfigIoTest, DefaultsAndRoundTrip) {
   o.powell.search.line_tolerance = 2e-4;
   o.powell.search.max_evaluations = 12345;
   o.lm.min_stage_points = 500;
+  o.lm.max_stage_points = 123456;
   o.plate.bow_mm = 0.012;
   o.uncertainty.u_plate_flatness_mm = 0.007;
   const CalibrationOptions b = ParseConfig(ConfigToJson(o), "c");
@@ -337,6 +338,7 @@ TEST(ConfigIoTest, DefaultsAndRoundTrip) {
   EXPECT_EQ(b.powell.search.line_tolerance, 2e-4);
   EXPECT_EQ(b.powell.search.max_evaluations, 12345);
   EXPECT_EQ(b.lm.min_stage_points, 500);
+  EXPECT_EQ(b.lm.max_stage_points, 123456);
   EXPECT_EQ(b.values, o.values);
   EXPECT_EQ(b.optimize, o.optimize);
   EXPECT_EQ(b.weight, o.weight);
