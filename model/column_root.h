@@ -52,9 +52,11 @@ struct ColumnRoot {
   int steps = 0;
 };
 
-// trig: SensorTrigOf(intrinsics), shared by the points of one evaluation.
-inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface& surface,
-                                 const double* intrinsics, const SensorTrig<double>& trig,
+// trig: SensorTrigOf(intrinsics), table: GrooveTable(plate), shared by the points of one
+// evaluation.
+inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const GrooveTable& table,
+                                 const PlateSurface& surface, const double* intrinsics,
+                                 const SensorTrig<double>& trig,
                                  const Rigid3<double>& plate_from_sensor, double u, double v0,
                                  double start) {
   using J1 = ceres::Jet<double, 1>;
@@ -67,7 +69,7 @@ inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface&
     for (int r = 0; r < 3; ++r) {
       p_r[r] = T.R[3 * r] * p_s[0] + T.R[3 * r + 1] * p_s[1] + T.R[3 * r + 2] * p_s[2] + T.t[r];
     }
-    const J1 e = PlateDeviation(plate, p_r, surface);
+    const J1 e = PlateDeviation(plate, table, p_r, surface);
     const double slope = e.v[0];
     if (!(std::abs(slope) >= kColumnRootMinSlope)) return root;
     const double dv = e.a / slope;
@@ -86,17 +88,18 @@ inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface&
 }
 
 // Cold start: Newton from the detection itself.
-inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface& surface,
-                                 const double* intrinsics, const SensorTrig<double>& trig,
+inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const GrooveTable& table,
+                                 const PlateSurface& surface, const double* intrinsics,
+                                 const SensorTrig<double>& trig,
                                  const Rigid3<double>& plate_from_sensor, double u, double v0) {
-  return FindColumnRoot(plate, surface, intrinsics, trig, plate_from_sensor, u, v0, v0);
+  return FindColumnRoot(plate, table, surface, intrinsics, trig, plate_from_sensor, u, v0, v0);
 }
 
 inline ColumnRoot FindColumnRoot(const PlateGeometry& plate, const PlateSurface& surface,
                                  const double* intrinsics, const Rigid3<double>& plate_from_sensor,
                                  double u, double v0) {
-  return FindColumnRoot(plate, surface, intrinsics, SensorTrigOf(intrinsics), plate_from_sensor, u,
-                        v0);
+  return FindColumnRoot(plate, GrooveTable(plate), surface, intrinsics, SensorTrigOf(intrinsics),
+                        plate_from_sensor, u, v0);
 }
 
 }  // namespace lpcal

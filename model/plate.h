@@ -73,24 +73,59 @@ struct PlateGeometry {
   }
 };
 
+// What the groove formulas need that depends on the geometry alone, computed once for all
+// the points of an evaluation: per groove kind r, h, root_e = sqrt(r^2 - d_e^2) = r - h - c_e,
+// d_e and the extension's slope d_e / root_e, and the largest indices. (Taken at every point,
+// they were six of a PlateHeight's seven square roots; docs/benchmarks.md, "A leaner
+// kernel", has what dropping them saved.) The values are the same to the bit either way.
+struct GrooveTable {
+  struct Groove {
+    double r = 0.0, h = 0.0, root_e = 0.0, d_e = 0.0, slope = 0.0;
+  };
+  Groove central, other;
+  double pitch = 0.0;
+  int max_index_x = -1, max_index_y = -1;
+  explicit GrooveTable(const PlateGeometry& g)
+      : central(Of(g.central_radius, g.central_depth)),
+        other(Of(g.radius, g.depth)),
+        pitch(g.pitch),
+        max_index_x(g.MaxIndexX()),
+        max_index_y(g.MaxIndexY()) {}
+
+ private:
+  static Groove Of(double r, double h) {
+    Groove k;
+    k.r = r;
+    k.h = h;
+    k.root_e = r - h - kCircleExtension;
+    k.d_e = std::sqrt(r * r - k.root_e * k.root_e);
+    k.slope = k.d_e / k.root_e;
+    return k;
+  }
+};
+
 // Circle height c of the groove nearest to coordinate a (x for x-grooves, y for y-grooves).
 template <typename T>
-T GrooveCircleHeight(const PlateGeometry& g, const T& a, int max_index) {
+T GrooveCircleHeight(const GrooveTable& table, const T& a, int max_index) {
   using std::sqrt;
   if (max_index < 0) return T(kCircleExtension + 1e3);  // no groove along this axis
-  const long nearest = std::lround(ScalarValue(a) / g.pitch);
+  // The nearest index, half-way rounded away from zero as std::lround does, without its
+  // library call (2 % of a full-density calibration's CPU samples); exactly half-way between
+  // grooves c >= c_e either way (the header). q is held to +-(max_index + 1) first (NaN
+  // too), so that the cast is defined.
+  double q = ScalarValue(a) / table.pitch;
+  const double reach = max_index + 1.0;
+  if (!(std::abs(q) <= reach)) q = q < 0.0 ? -reach : reach;
+  const long nearest = static_cast<long>(q + (q < 0.0 ? -0.5 : 0.5));
   const int k = static_cast<int>(std::clamp<long>(nearest, -max_index, max_index));
-  const bool central = (k == 0);
-  const double r = central ? g.central_radius : g.radius;
-  const double h = central ? g.central_depth : g.depth;
-  const double root_e = r - h - kCircleExtension;  // sqrt(r^2 - d_e^2)
-  const double d_e = std::sqrt(r * r - root_e * root_e);
-  const T d = a - T(k * g.pitch);
+  const GrooveTable::Groove& groove = k == 0 ? table.central : table.other;
+  const double r = groove.r, h = groove.h, d_e = groove.d_e;
+  const T d = a - T(k * table.pitch);
   if (ScalarValue(d) * ScalarValue(d) < d_e * d_e) {
     return T(r - h) - sqrt(T(r * r) - d * d);
   }
   const T abs_d = ScalarValue(d) < 0.0 ? -d : d;  // |d| >= d_e > 0: smooth
-  return T(kCircleExtension) + (d_e / root_e) * (abs_d - T(d_e));
+  return T(kCircleExtension) + groove.slope * (abs_d - T(d_e));
 }
 
 // Quadratic smooth minimum: exact for |a - b| >= blend, C1, within blend/4 below min(a, b).
@@ -110,11 +145,12 @@ T BowHeight(const PlateGeometry& g, const T& x, const T& y) {
   return T(g.bow_mm) * (T(1.0) - T(ax) * x * x - T(ay) * y * y);
 }
 
-// Ref_b(x, y) (with the bow); blend <= 0 gives the exact Ref.
+// Ref_b(x, y) (with the bow); blend <= 0 gives the exact Ref. `table`: GrooveTable(g).
 template <typename T>
-T PlateHeight(const PlateGeometry& g, const T& x, const T& y, double blend) {
-  const T cx = GrooveCircleHeight(g, x, g.MaxIndexX());
-  const T cy = GrooveCircleHeight(g, y, g.MaxIndexY());
+T PlateHeight(const PlateGeometry& g, const GrooveTable& table, const T& x, const T& y,
+              double blend) {
+  const T cx = GrooveCircleHeight(table, x, table.max_index_x);
+  const T cy = GrooveCircleHeight(table, y, table.max_index_y);
   T h;
   if (blend <= 0.0) {
     const T& m = ScalarValue(cx) < ScalarValue(cy) ? cx : cy;
@@ -124,6 +160,11 @@ T PlateHeight(const PlateGeometry& g, const T& x, const T& y, double blend) {
   }
   if (g.bow_mm != 0.0) h += BowHeight(g, x, y);  // none: the flat plate to the last bit
   return h;
+}
+
+template <typename T>
+T PlateHeight(const PlateGeometry& g, const T& x, const T& y, double blend) {
+  return PlateHeight(g, GrooveTable(g), x, y, blend);
 }
 
 // The coarse surface for the first stages of a fit from far initial values: each groove
@@ -181,9 +222,15 @@ struct PlateSurface {
 };
 
 template <typename T>
-T PlateHeight(const PlateGeometry& g, const T& x, const T& y, const PlateSurface& surface) {
+T PlateHeight(const PlateGeometry& g, const GrooveTable& table, const T& x, const T& y,
+              const PlateSurface& surface) {
   if (surface.blur_mm > 0.0) return BlurredPlateHeight(g, x, y, surface.blur_mm);
-  return PlateHeight(g, x, y, surface.blend_mm);
+  return PlateHeight(g, table, x, y, surface.blend_mm);
+}
+
+template <typename T>
+T PlateHeight(const PlateGeometry& g, const T& x, const T& y, const PlateSurface& surface) {
+  return PlateHeight(g, GrooveTable(g), x, y, surface);
 }
 
 inline double ExactPlateHeight(const PlateGeometry& g, double x, double y) {

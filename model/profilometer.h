@@ -16,6 +16,8 @@
 #ifndef LPCAL_MODEL_PROFILOMETER_H_
 #define LPCAL_MODEL_PROFILOMETER_H_
 
+#include <ceres/jet.h>
+
 #include <cmath>
 
 #include "model/parameters.h"
@@ -62,20 +64,12 @@ SensorTrig<P> SensorTrigOf(const P* intrinsics) {
   return s;
 }
 
-// Pixel (u, v) -> point in {S}, with the sensor's trigonometry given. P is the intrinsics'
-// scalar, T the pixel's and the point's: P itself, or a Jet over (u, v) with P = double (the
-// model's row, model/column_root.h; the sensitivity to the detection, GUM budget).
+// Steps 4-5 alone: the corrected normalized coordinates (u_N, v_N) -> point in {S}
+// (triangulation on the laser plane, camera -> sensor). P the intrinsics' scalar (L and the
+// trigonometry), T the coordinates' and the point's.
 template <typename P, typename T>
-void SensorPointFromPixel(const P* intrinsics, const SensorTrig<P>& trig, const T& u, const T& v,
-                          T* point_in_sensor) {
-  const P& f = intrinsics[kF];
-  const T x = (u - intrinsics[kCU]) * intrinsics[kDU] / f;
-  const T y = (v - intrinsics[kCV]) * intrinsics[kDV] / f;
-  T x_ud, y_ud;
-  CorrectDistortion(intrinsics, x, y, &x_ud, &y_ud);
-  const T u_n = -x_ud;
-  const T v_n = -y_ud;
-
+void SensorPointFromNormalized(const P* intrinsics, const SensorTrig<P>& trig, const T& u_n,
+                               const T& v_n, T* point_in_sensor) {
   const P& L = intrinsics[kL];
   const T z_c = L / (v_n + trig.tan_a);
   const T x_c = z_c * v_n;
@@ -90,6 +84,93 @@ void SensorPointFromPixel(const P* intrinsics, const SensorTrig<P>& trig, const 
   point_in_sensor[1] = trig.sin_t * qx + trig.cos_t * qy;
   point_in_sensor[2] = qz;
 }
+
+// Pixel (u, v) -> point in {S}, with the sensor's trigonometry given. P is the intrinsics'
+// scalar, T the pixel's and the point's: P itself, or a Jet over (u, v) with P = double (the
+// model's row, model/column_root.h; the sensitivity to the detection, GUM budget).
+template <typename P, typename T>
+void SensorPointFromPixel(const P* intrinsics, const SensorTrig<P>& trig, const T& u, const T& v,
+                          T* point_in_sensor) {
+  const P& f = intrinsics[kF];
+  const T x = (u - intrinsics[kCU]) * intrinsics[kDU] / f;
+  const T y = (v - intrinsics[kCV]) * intrinsics[kDV] / f;
+  T x_ud, y_ud;
+  CorrectDistortion(intrinsics, x, y, &x_ud, &y_ud);
+  SensorPointFromNormalized(intrinsics, trig, T(-x_ud), T(-y_ud), point_in_sensor);
+}
+
+// P_S(u, v) and its Jacobian over the camera intrinsics f .. dV at one pixel, the chain
+// composed at the normalized coordinates so that every Jet stays narrow (instead of one
+// Jet<12> through every step: 17 % of a full-density calibration's CPU samples, the largest
+// share; the Jacobian pass 188 -> 141 ns a point, docs/benchmarks.md):
+//   (x, y) = ((u - cU) dU / f, (v - cV) dV / f)           by hand: dx/dcU = -dU/f,
+//                                                         dx/ddU = (u - cU)/f, dx/df = -x/f
+//   (x_ud, y_ud) = CorrectDistortion(x, y; k1, k2, p1, p2) Jet<6> over (x, y, k1, k2, p1, p2)
+//   P_S = SensorPointFromNormalized(-x_ud, -y_ud; L, alpha, theta)
+//                                                         Jet<5> over (u_N, v_N, L, alpha, theta)
+//   dP/dq = sum_(a = u_N, v_N) dP/da da/dq  (q: f, cU, cV, dU, dV through x, y; k1 .. p2)
+// plus P's own columns of L, alpha and theta. The same equations as SensorPointFromPixel (its
+// pieces), so the same values to rounding (model_test: the Jacobian against the Jet<12> of
+// SensorPointFromPixel, measured within 9.2e-13 of the row's largest derivative). The
+// intrinsics' Jets are built once (per evaluation), the points' in the call.
+class SensorPointJacobian {
+ public:
+  using J6 = ceres::Jet<double, 6>;
+  using J5 = ceres::Jet<double, 5>;
+  explicit SensorPointJacobian(const double* intrinsics) : intrinsics_(intrinsics) {
+    for (int k = 0; k < kNumIntrinsics; ++k) {
+      distortion_[k] = J6(intrinsics[k]);
+      triangulation_[k] = J5(intrinsics[k]);
+    }
+    const int distortion[4] = {kK1, kK2, kP1, kP2};
+    for (int k = 0; k < 4; ++k) distortion_[distortion[k]].v[2 + k] = 1.0;
+    triangulation_[kL].v[2] = 1.0;
+    triangulation_[kAlpha].v[3] = 1.0;
+    triangulation_[kTheta].v[4] = 1.0;
+    trig_ = SensorTrigOf(triangulation_);
+  }
+
+  // point: P_S (3); jacobian: dP_S/d(f .. dV), 3 x kNumCameraIntrinsics, row-major.
+  void operator()(double u, double v, double* point, double* jacobian) const {
+    const double* in = intrinsics_;
+    const double f = in[kF];
+    const double x = (u - in[kCU]) * in[kDU] / f;
+    const double y = (v - in[kCV]) * in[kDV] / f;
+    J6 x_ud, y_ud;
+    CorrectDistortion(distortion_, J6(x, 0), J6(y, 1), &x_ud, &y_ud);
+    J5 p[3];
+    SensorPointFromNormalized(triangulation_, trig_, J5(-x_ud.a, 0), J5(-y_ud.a, 1), p);
+    // d(u_N, v_N) / d(f, cU, cV, dU, dV) through (x, y), and / d(k1, k2, p1, p2).
+    const double dx[3] = {-x / f, -in[kDU] / f, (u - in[kCU]) / f};  // f, cU, dU
+    const double dy[3] = {-y / f, -in[kDV] / f, (v - in[kCV]) / f};  // f, cV, dV
+    for (int r = 0; r < 3; ++r) {
+      const double dpu = -p[r].v[0], dpv = -p[r].v[1];  // dP/dx_ud, dP/dy_ud
+      // dP/dx and dP/dy through the distortion.
+      const double dpx = dpu * x_ud.v[0] + dpv * y_ud.v[0];
+      const double dpy = dpu * x_ud.v[1] + dpv * y_ud.v[1];
+      double* out = jacobian + r * kNumCameraIntrinsics;
+      point[r] = p[r].a;
+      out[kF] = dpx * dx[0] + dpy * dy[0];
+      out[kCU] = dpx * dx[1];
+      out[kCV] = dpy * dy[1];
+      out[kDU] = dpx * dx[2];
+      out[kDV] = dpy * dy[2];
+      out[kK1] = dpu * x_ud.v[2] + dpv * y_ud.v[2];
+      out[kK2] = dpu * x_ud.v[3] + dpv * y_ud.v[3];
+      out[kP1] = dpu * x_ud.v[4] + dpv * y_ud.v[4];
+      out[kP2] = dpu * x_ud.v[5] + dpv * y_ud.v[5];
+      out[kL] = p[r].v[2];
+      out[kAlpha] = p[r].v[3];
+      out[kTheta] = p[r].v[4];
+    }
+  }
+
+ private:
+  const double* intrinsics_;
+  J6 distortion_[kNumIntrinsics];
+  J5 triangulation_[kNumIntrinsics];
+  SensorTrig<J5> trig_;
+};
 
 // Pixel (u, v) -> point in {S}. u and v are templated too so that the sensitivity to the
 // detection can be taken by autodiff (GUM budget); pass T(u), T(v) from data.

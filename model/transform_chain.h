@@ -61,6 +61,14 @@ T PlateDeviation(const PlateGeometry& plate, const T* point_in_plate, const Plat
   return PlateHeight(plate, point_in_plate[0], point_in_plate[1], surface) - point_in_plate[2];
 }
 
+// The same with the plate's GrooveTable computed once by the caller (model/plate.h).
+template <typename T>
+T PlateDeviation(const PlateGeometry& plate, const GrooveTable& table, const T* point_in_plate,
+                 const PlateSurface& surface) {
+  return PlateHeight(plate, table, point_in_plate[0], point_in_plate[1], surface) -
+         point_in_plate[2];
+}
+
 }  // namespace lpcal
 
 #endif  // LPCAL_MODEL_TRANSFORM_CHAIN_H_

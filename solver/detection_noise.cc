@@ -32,6 +32,7 @@ DetectionNoise MeasureDetectionNoise(const Observations& obs, const ParamVector&
   // The chain in double per profile, the Jet only on v (the slope de/dv).
   const double* intr = values.data() + kIntrinsicOffset;
   const SensorTrig<double> trig = SensorTrigOf(intr);
+  const GrooveTable table(plate);
   std::vector<std::vector<double>> per_profile(obs.profiles.size());
   ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
     std::vector<std::pair<double, double>> flat;
@@ -47,7 +48,7 @@ DetectionNoise MeasureDetectionNoise(const Observations& obs, const ParamVector&
           p[r] = T.R[3 * r] * ps[0] + T.R[3 * r + 1] * ps[1] + T.R[3 * r + 2] * ps[2] + T.t[r];
         }
         if (!plate.Contains(p[0].a, p[1].a)) continue;
-        const J2 h = PlateHeight(plate, J2(p[0].a, 0), J2(p[1].a, 1), 0.0);
+        const J2 h = PlateHeight(plate, table, J2(p[0].a, 0), J2(p[1].a, 1), 0.0);
         if (h.a != 0.0 || h.v[0] != 0.0 || h.v[1] != 0.0) continue;  // a groove's wall or floor
         const J1 e = J1(h.a) - p[2];
         if (!(std::abs(e.v[0]) > 0.0) || !std::isfinite(e.a)) continue;

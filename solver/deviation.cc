@@ -25,6 +25,7 @@ std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& p
   const double* he = params.data() + kHandEyeOffset;
   const double* pl = params.data() + kPlateOffset;
   const SensorTrig<double> trig = SensorTrigOf(intr);
+  const GrooveTable table(plate);
   ParallelFor(n_selected, threads, [&](size_t begin, size_t end) {
     for (size_t j = begin; j < end; ++j) {
       const ProfileObservation& po = obs.profiles[j * profile_stride];
@@ -34,7 +35,7 @@ std::vector<double> PlateResiduals(const Observations& obs, const ParamVector& p
         double p[3];
         SensorPointOf(obs.sensor_xz, intr, trig, obs.A(i), obs.v[i], p);
         Apply(plate_from_sensor, p, p);
-        *out++ = PlateDeviation(plate, p, surface);
+        *out++ = PlateDeviation(plate, table, p, surface);
       }
     }
   });
@@ -51,6 +52,7 @@ GatedSum GatedSquares(const Observations& obs, const ParamVector& params,
   const double* he = params.data() + kHandEyeOffset;
   const double* pl = params.data() + kPlateOffset;
   const SensorTrig<double> trig = SensorTrigOf(intr);
+  const GrooveTable table(plate);
   ParallelFor(n, threads, [&](size_t begin, size_t end) {
     for (size_t j = begin; j < end; ++j) {
       const ProfileObservation& po = obs.profiles[j];
@@ -61,7 +63,7 @@ GatedSum GatedSquares(const Observations& obs, const ParamVector& params,
         double p[3];
         SensorPointOf(obs.sensor_xz, intr, trig, obs.A(i), obs.v[i], p);
         Apply(plate_from_sensor, p, p);
-        const double e = PlateDeviation(plate, p, surface);
+        const double e = PlateDeviation(plate, table, p, surface);
         if (std::abs(e) < threshold) {
           sum += e * e;
           ++count;

@@ -8,7 +8,8 @@
 //   compressed      the same Jacobian pass returned compressed (solver/compressed_cost.h)
 // Per point the work is the transform chain, the plate's height and slope, the Newton root
 // (2-3 steps from the detection, one from a kept root) and the Jets of the chain rule
-// (profile_cost.h: Jet<12> over the intrinsics per point, Jet<2> over the plate's slope).
+// (profile_cost.h: the sensor point's intrinsic Jacobian through a Jet<6> and a Jet<5>,
+// model/profilometer.h, and a Jet<2> over the plate's slope).
 #ifndef LPCAL_SOLVER_KERNEL_TIMING_H_
 #define LPCAL_SOLVER_KERNEL_TIMING_H_
 

@@ -60,6 +60,7 @@ PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& v
   const int m = std::max(0, options.max_shift);
   const int side = 2 * m + 1;
   const double cap2 = options.cap_mm * options.cap_mm;
+  const GrooveTable table(plate);
   // S(i, j) / (N c^2) of shift c over every `every`-th point.
   auto score_of = [&](size_t c, size_t every) {
     const double dx = (static_cast<int>(c) % side - m) * plate.pitch;
@@ -73,7 +74,7 @@ PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& v
         s += cap2;
         continue;
       }
-      const double e = ExactPlateHeight(plate, x, y) - p[2];
+      const double e = PlateHeight(plate, table, x, y, 0.0) - p[2];
       s += std::min(e * e, cap2);
     }
     return s / (cap2 * static_cast<double>(n));

@@ -65,7 +65,11 @@ struct PointLoss {
   PointLoss AtSlope(double s) const {
     PointLoss l = *this;
     if (detection_px > 0.0 && std::isfinite(s)) {
-      l.scale = std::hypot(detection_px * s, floor_mm);
+      // sqrt(a^2 + b^2), not std::hypot: a and b are mm-sized (no overflow to guard against),
+      // and hypot's library call took 2 % of a full-density calibration's CPU samples (it
+      // is taken per point per evaluation).
+      const double a = detection_px * s;
+      l.scale = std::sqrt(a * a + floor_mm * floor_mm);
       if (cap_mm > 0.0) l.scale = std::min(l.scale, cap_mm);
     }
     return l;

@@ -20,6 +20,7 @@ ProfileCost::ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_
                          const PlateSurface& surface, const PointLoss& loss,
                          const double* detection_scale)
     : plate_(plate),
+      table_(plate),
       base_from_flange_(base_from_flange),
       u_(u),
       x_(nullptr),
@@ -36,6 +37,7 @@ ProfileCost::ProfileCost(const PlateGeometry& plate, const Rigid3<double>& base_
                          SensorXz points, int num_points, const PlateSurface& surface,
                          const PointLoss& loss)
     : plate_(plate),
+      table_(plate),
       base_from_flange_(base_from_flange),
       u_(nullptr),
       x_(points.x),
@@ -117,8 +119,9 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
         SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, p);
       }
       Apply(plate_from_sensor, p, p);
-      loss_.AtSlope(row.slope).Apply(row.offset + row.factor * PlateDeviation(plate_, p, surface_),
-                                     &residuals[i], &dr_dd);
+      loss_.AtSlope(row.slope).Apply(
+          row.offset + row.factor * PlateDeviation(plate_, table_, p, surface_), &residuals[i],
+          &dr_dd);
     }
     return true;
   }
@@ -155,40 +158,29 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
     Tv = PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
   }
 
-  // The camera's intrinsics f .. dV carry the Jet (image_v); sx, sz enter P_S linearly
-  // (sensor_xz), their columns written directly.
-  using JI = ceres::Jet<double, kNumCameraIntrinsics>;
-  JI intr[kNumIntrinsics];
-  for (int k = 0; k < kNumIntrinsics; ++k) {
-    intr[k] = k < kNumCameraIntrinsics ? JI(intrinsics[k], k) : JI(intrinsics[k]);
-  }
-  const SensorTrig<JI> trig_j = SensorTrigOf(intr);
+  // dP_S over the camera's intrinsics f .. dV (image_v: model/profilometer.h, the chain
+  // composed at the normalized coordinates); sx, sz enter P_S linearly (sensor_xz), their
+  // columns written directly.
+  const SensorPointJacobian sensor_jacobian(intrinsics);
+  double dps[3 * kNumCameraIntrinsics] = {};  // sensor_xz: zero
 
   using J2 = ceres::Jet<double, 2>;
   for (int i = 0; i < n_; ++i) {
     const DetectionRow row = Row(intrinsics, trig, Tv, i, reuse);
     double psv[3];
-    JI ps[3];
-    if (j_intrinsics == nullptr) {  // only the pose's derivatives: P_S in double
-      if (x_) {
-        SensorPointFromXz(intrinsics, x_[i], row.v, psv);
-      } else {
-        SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, psv);
-      }
+    if (x_) {  // dP_S/d(f .. dV) = 0 (dps)
+      SensorPointFromXz(intrinsics, x_[i], row.v, psv);
+    } else if (j_intrinsics == nullptr) {  // only the pose's derivatives: P_S in double
+      SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, psv);
     } else {
-      if (x_) {
-        SensorPointFromXz(intrinsics, JI(x_[i]), JI(row.v), ps);
-      } else {
-        SensorPointFromPixel(intr, trig_j, JI(u_[i]), JI(row.v), ps);
-      }
-      for (int k = 0; k < 3; ++k) psv[k] = ps[k].a;
+      sensor_jacobian(static_cast<double>(u_[i]), row.v, psv, dps);
     }
     double rp[3];  // R P_S
     for (int k = 0; k < 3; ++k) {
       rp[k] = Tv.R[3 * k] * psv[0] + Tv.R[3 * k + 1] * psv[1] + Tv.R[3 * k + 2] * psv[2];
     }
     const double pr[3] = {rp[0] + Tv.t[0], rp[1] + Tv.t[1], rp[2] + Tv.t[2]};
-    const J2 ref = PlateHeight(plate_, J2(pr[0], 0), J2(pr[1], 1), surface_);
+    const J2 ref = PlateHeight(plate_, table_, J2(pr[0], 0), J2(pr[1], 1), surface_);
     double dr_dd;
     loss_.AtSlope(row.slope).Apply(row.offset + row.factor * (ref.a - pr[2]), &residuals[i],
                                    &dr_dd);
@@ -200,7 +192,8 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
       for (int j = 0; j < 3; ++j) wr[j] = w[0] * Tv.R[j] + w[1] * Tv.R[3 + j] + w[2] * Tv.R[6 + j];
       double* out = j_intrinsics + static_cast<size_t>(i) * kNumIntrinsics;
       for (int c = 0; c < kNumCameraIntrinsics; ++c) {
-        out[c] = wr[0] * ps[0].v[c] + wr[1] * ps[1].v[c] + wr[2] * ps[2].v[c];
+        out[c] = wr[0] * dps[c] + wr[1] * dps[kNumCameraIntrinsics + c] +
+                 wr[2] * dps[2 * kNumCameraIntrinsics + c];
       }
       // dP_S/dsx = (0, x, 0), dP_S/dsz = (0, 0, z) (sensor_xz); 0 for image_v.
       out[kSX] = x_ ? wr[1] * x_[i] : 0.0;
@@ -265,10 +258,11 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
 ColumnRoot ProfileCost::RootFromKept(const double* intrinsics, const SensorTrig<double>& trig,
                                      const Rigid3<double>& plate_from_sensor, int i) const {
   const double start = roots_kept_ && std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
-  ColumnRoot root =
-      FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i], start);
+  ColumnRoot root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor,
+                                   u_[i], v_[i], start);
   if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
-    root = FindColumnRoot(plate_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
+    root =
+        FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
   }
   return root;
 }
@@ -309,7 +303,7 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
       SensorPointFromXz(parameters[0], x_[i], v_[i], p);
       Apply(plate_from_sensor, p, p);
       using J2 = ceres::Jet<double, 2>;
-      const J2 ref = PlateHeight(plate_, J2(p[0], 0), J2(p[1], 1), surface_);
+      const J2 ref = PlateHeight(plate_, table_, J2(p[0], 0), J2(p[1], 1), surface_);
       const double* R = plate_from_sensor.R;
       scales[i] = parameters[0][kSZ] * (ref.v[0] * R[2] + ref.v[1] * R[5] - R[8]);
       continue;

@@ -43,7 +43,9 @@
 // The Jacobian is autodiff, composed by the chain rule at the frame boundary so that the
 // Jets stay narrow:
 //   plate_from_sensor(hand-eye, plate)   once per profile, Jet<12> over the 12 pose numbers;
-//   P_S(intrinsics; u_i, v_i)            per point, Jet<12> over the intrinsics;
+//   P_S(intrinsics; u_i, v_i)            per point, dP_S/d(f .. dV) composed at the
+//                                        normalized coordinates (SensorPointJacobian,
+//                                        model/profilometer.h: a Jet<6> and a Jet<5>);
 //   grad Ref_b(X_R, Y_R)                 per point, Jet<2>;
 //   de/dintr = w^T R dP_S/dintr,   de/dpose = w^T (dR P_S + dt),   w = (dRef/dX, dRef/dY, -1).
 // Twist form of the pose's derivatives. plate_from_sensor (R, t) moves with the 12 pose
@@ -157,6 +159,7 @@ class ProfileCost : public ceres::CostFunction {
   bool SameRootParameters(double const* const* parameters) const;
 
   const PlateGeometry plate_;
+  const GrooveTable table_;  // GrooveTable(plate_)
   const Rigid3<double> base_from_flange_;
   const uint16_t* const u_;  // image_v (else nullptr)
   const double* const x_;    // sensor_xz (else nullptr)

@@ -115,6 +115,63 @@ TEST(ProfilometerTest, DistortionHandComputed) {
   EXPECT_NEAR(xu, 0.2005 + 0.0013 + 0.0008, 1e-15);
 }
 
+// SensorPointJacobian (the chain composed at the normalized coordinates) against the
+// Jet<12> of SensorPointFromPixel itself: every intrinsic nonzero where it can be (theta,
+// k2, both tangential terms, dU != dV), pixels across the image. The values are the same
+// functions; the derivatives agree to rounding: measured on a 91 x 54 pixel grid, at most
+// 9.2e-13 of the row's largest derivative (dV's column, the two orders of the products
+// differing in their last bits through the triangulation's cancellation); 1e-10 asserted,
+// while an error of the chain rule (a term left out, a sign) is O(1) of it.
+TEST(ProfilometerTest, SensorPointJacobianMatchesAutodiff) {
+  ParamVector p = DefaultParamValues();
+  p[kTheta] = 1.5;
+  p[kK1] = 0.07;
+  p[kK2] = -0.4;
+  p[kP1] = 0.004;
+  p[kP2] = -0.006;
+  p[kDV] = 0.0061;
+  p[kCU] = 331.2;
+  using J = ceres::Jet<double, kNumCameraIntrinsics>;
+  J intr[kNumIntrinsics];
+  for (int k = 0; k < kNumIntrinsics; ++k) {
+    intr[k] = k < kNumCameraIntrinsics ? J(p[k], k) : J(p[k]);
+  }
+  const SensorPointJacobian jacobian(p.data());
+  for (double u : {0.0, 100.5, 329.0, 658.0}) {
+    for (double v : {3.0, 200.25, 490.0}) {
+      J ref[3];
+      SensorPointFromPixel(intr, SensorTrigOf(intr), J(u), J(v), ref);
+      double point[3], d[3 * kNumCameraIntrinsics];
+      jacobian(u, v, point, d);
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(point[r], ref[r].a, 1e-12 * (1.0 + std::abs(ref[r].a))) << u << " " << v;
+        for (int c = 0; c < kNumCameraIntrinsics; ++c) {
+          EXPECT_NEAR(d[r * kNumCameraIntrinsics + c], ref[r].v[c],
+                      1e-10 * (1.0 + ref[r].v.cwiseAbs().maxCoeff()))
+              << ParamName(c) << " row " << r << " at " << u << " " << v;
+        }
+      }
+    }
+  }
+}
+
+// A hand-computed column: at the principal point (x = y = 0, theta = 0) a change of cU moves
+// x by -dU/f, u_N = -x by +dU/f, and Y_S = Y_C = -Z_C u_N with Z_C = L / tan(alpha) there, so
+// dY_S/dcU = -(L / tan alpha) (dU / f); nothing else moves Y_S at first order but f and dU
+// (x = 0 makes those zero too) and the distortion's terms vanish with r = 0.
+TEST(ProfilometerTest, SensorPointJacobianHandComputed) {
+  const ParamVector p = DefaultParamValues();
+  const SensorPointJacobian jacobian(p.data());
+  double point[3], d[3 * kNumCameraIntrinsics];
+  jacobian(p[kCU], p[kCV], point, d);
+  const double expected = -(p[kL] / std::tan(p[kAlpha] * kDegToRad)) * (p[kDU] / p[kF]);
+  EXPECT_NEAR(d[1 * kNumCameraIntrinsics + kCU], expected, 1e-14);
+  for (int c : {kF, kDU, kK1, kK2, kP1, kP2}) {
+    EXPECT_NEAR(d[1 * kNumCameraIntrinsics + c], 0.0, 1e-14) << ParamName(c);
+  }
+  for (int r = 0; r < 3; ++r) EXPECT_NEAR(point[r], 0.0, 1e-12);
+}
+
 // docs/model.md: with theta = 0 every point has X_S = 0 exactly, for any pixel and distortion.
 TEST(ProfilometerTest, ThetaZeroGivesPlanarProfile) {
   ParamVector p = DefaultParamValues();
