@@ -1,7 +1,9 @@
 #include "io/plan_io.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 
 #include "io/json_file.h"
 #include "io/json_reader.h"
@@ -150,6 +152,10 @@ PlanRecord ReadPlanFile(const std::string& path) {
 }
 
 bool LooksLikePlanFile(const std::string& path) {
+  // Only a regular file is sniffed: reading the head of a pipe (/dev/stdin) would consume it
+  // before the scans reader gets it.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   std::string head(4096, '\0');

@@ -41,7 +41,8 @@ void WritePlanFile(const PlanRecord& plan, const std::string& path);
 // Throws InputError naming the file and the place of a missing or malformed field.
 PlanRecord ReadPlanFile(const std::string& path);
 // Whether the file begins as a plan does ("format": "lpcal-plan/1" within its first 4 KiB,
-// where lpcal writes it): a plan given where scans are read (lpcal plan --scans).
+// where lpcal writes it): a plan given where scans are read (lpcal plan --scans). False for
+// anything but a regular file (a pipe is read once, as scans: a plan must be a file).
 bool LooksLikePlanFile(const std::string& path);
 // A plan's scans as a scans file without detections (every v NaN), images width x height:
 // the poses a plan is predicted for.

@@ -28,6 +28,14 @@ namespace {
 
 using json = nlohmann::json;
 
+// The defect of a "format" that is not lpcal-scans/1.
+std::string FormatMismatch(const std::string& format) {
+  return "is \"" + format + "\", expected \"" + kScansFormat + "\"" +
+         (format.rfind("lpcal-", 0) == 0
+              ? " (is this a configuration, result or plan file given as scans?)"
+              : "");
+}
+
 // Where in the document the parser is. Only the shapes of lpcal-scans/1 are tracked;
 // anything under an unknown key is skipped (files may carry extra fields).
 enum class Ctx {
@@ -178,6 +186,9 @@ class ScansSax : public nlohmann::json_sax<json>, public ScansContent {
           if (kind != Kind::kString) return Fail("format", "must be a string (\"lpcal-scans/1\")");
           format = *text;
           has_format = true;
+          // Another format (lpcal writes "format" first): its own message at once, not the
+          // first of its fields that a scans file does not hold.
+          if (format != kScansFormat) return Fail("format", FormatMismatch(format));
         } else if (top.key == "pose_convention") {
           if (kind != Kind::kString) return Fail("pose_convention", "must be a string");
           pose_convention = *text;
@@ -385,13 +396,7 @@ void CheckPoseUnits(double max_position, double max_angle, const std::string& na
 // The checks of what either reader took from the file (io/scans_content.h), and the ScanSet.
 ScanSet Finish(ScansContent& sax, const std::string& name) {
   if (!sax.has_format) throw InputError(name, "format", "missing (expected \"lpcal-scans/1\")");
-  if (sax.format != kScansFormat) {
-    throw InputError(name, "format",
-                     "is \"" + sax.format + "\", expected \"" + kScansFormat + "\"" +
-                         (sax.format.rfind("lpcal-", 0) == 0
-                              ? " (is this a configuration or result file given as scans?)"
-                              : ""));
-  }
+  if (sax.format != kScansFormat) throw InputError(name, "format", FormatMismatch(sax.format));
   PoseConvention convention = PoseConvention::kXyzFixedDeg;
   if (!FromString(sax.pose_convention, &convention)) {
     throw InputError(name, "pose_convention",

@@ -79,6 +79,17 @@ f1=$(grep -o '"f": [-0-9.e]*' "$WORK/proposed.json" | head -1 | cut -c6-)
 f2=$(grep -o '"f": [-0-9.e]*' "$WORK/replanned.json" | head -1 | cut -c6-)
 awk -v a="$f1" -v b="$f2" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a > 0 && d <= 1e-9 * a) }' \
   || fail "plan of a plan: f's std $f2, proposed $f1"
+# Scans from a pipe: read once (only a regular file is looked into for a plan), the same
+# prediction as from the file; a plan through a pipe is refused as the wrong format.
+expect_exit 0 "plan from a pipe" bash -c "cat '$WORK/scans.json' | '$LPCAL' plan --scans /dev/stdin \
+  --config '$WORK/config.json' --out '$WORK/plan-pipe.json'"
+f3=$(grep -o '"f": [-0-9.e]*' "$WORK/plan.json" | head -1 | cut -c6-)
+f4=$(grep -o '"f": [-0-9.e]*' "$WORK/plan-pipe.json" | head -1 | cut -c6-)
+[ -n "$f3" ] && [ "$f3" = "$f4" ] || fail "plan from a pipe: f's std $f4, from the file $f3"
+expect_exit 2 "plan of a piped plan" bash -c "cat '$WORK/proposed.json' | '$LPCAL' plan \
+  --scans /dev/stdin --config '$WORK/config.json' --out '$WORK/plan-pipe2.json'"
+expect_msg 'plan file given as scans' "plan of a piped plan"
+[ ! -e "$WORK/plan-pipe2.json" ] || fail "refused piped plan wrote a file"
 expect_exit 2 "simulate plan profiles" "$LPCAL" simulate --plan "$WORK/proposed.json" --profiles 5 \
   --out-dir "$WORK/proposed2"
 expect_msg "do not apply with --plan" "simulate plan profiles"
