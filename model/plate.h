@@ -233,8 +233,13 @@ T PlateHeight(const PlateGeometry& g, const T& x, const T& y, const PlateSurface
   return PlateHeight(g, GrooveTable(g), x, y, surface);
 }
 
+inline double ExactPlateHeight(const PlateGeometry& g, const GrooveTable& table, double x,
+                               double y) {
+  return PlateHeight<double>(g, table, x, y, 0.0);
+}
+
 inline double ExactPlateHeight(const PlateGeometry& g, double x, double y) {
-  return PlateHeight<double>(g, x, y, 0.0);
+  return ExactPlateHeight(g, GrooveTable(g), x, y);
 }
 
 }  // namespace lpcal

@@ -102,7 +102,7 @@ void SensorPointFromPixel(const P* intrinsics, const SensorTrig<P>& trig, const 
 // P_S(u, v) and its Jacobian over the camera intrinsics f .. dV at one pixel, the chain
 // composed at the normalized coordinates so that every Jet stays narrow (instead of one
 // Jet<12> through every step: 17 % of a full-density calibration's CPU samples, the largest
-// share; the Jacobian pass 188 -> 141 ns a point, docs/benchmarks.md):
+// share; the Jacobian pass ~180 -> 141 ns a point, docs/benchmarks.md):
 //   (x, y) = ((u - cU) dU / f, (v - cV) dV / f)           by hand: dx/dcU = -dU/f,
 //                                                         dx/ddU = (u - cU)/f, dx/df = -x/f
 //   (x_ud, y_ud) = CorrectDistortion(x, y; k1, k2, p1, p2) Jet<6> over (x, y, k1, k2, p1, p2)

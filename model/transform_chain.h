@@ -57,16 +57,17 @@ void PlatePointOf(bool sensor_xz, const T* intrinsics, const T* flange_from_sens
 
 // e = Ref(X_R, Y_R) - Z_R on the exact, smooth or coarse plate (model/plate.h).
 template <typename T>
-T PlateDeviation(const PlateGeometry& plate, const T* point_in_plate, const PlateSurface& surface) {
-  return PlateHeight(plate, point_in_plate[0], point_in_plate[1], surface) - point_in_plate[2];
-}
-
-// The same with the plate's GrooveTable computed once by the caller (model/plate.h).
-template <typename T>
 T PlateDeviation(const PlateGeometry& plate, const GrooveTable& table, const T* point_in_plate,
                  const PlateSurface& surface) {
   return PlateHeight(plate, table, point_in_plate[0], point_in_plate[1], surface) -
          point_in_plate[2];
+}
+
+// The same with the plate's GrooveTable computed here (model/plate.h): for a single point;
+// a loop over points takes the table once.
+template <typename T>
+T PlateDeviation(const PlateGeometry& plate, const T* point_in_plate, const PlateSurface& surface) {
+  return PlateDeviation(plate, GrooveTable(plate), point_in_plate, surface);
 }
 
 }  // namespace lpcal

@@ -638,6 +638,7 @@ AutoStartResult FindAutoStart(const Observations& obs, const ParamVector& values
     }
     result.plate_candidates = static_cast<int>(candidates.size());
     const double cap2 = kCapMm * kCapMm;
+    const GrooveTable table(geometry);
     ParallelFor(candidates.size(), threads, [&](size_t begin, size_t end) {
       // lift = h - Ref of each point on the footprint, once: its median is the plate's height
       // z0, and e = Ref - (h - z0) = z0 - lift.
@@ -648,7 +649,8 @@ AutoStartResult FindAutoStart(const Observations& obs, const ParamVector& values
         for (size_t k = 0; k < sample.size(); ++k) {
           const double xr = cand.x_axis.dot(x[k]) - cand.cx;
           const double yr = cand.y_axis.dot(x[k]) - cand.cy;
-          if (geometry.Contains(xr, yr)) lift.push_back(h[k] - ExactPlateHeight(geometry, xr, yr));
+          if (geometry.Contains(xr, yr))
+            lift.push_back(h[k] - ExactPlateHeight(geometry, table, xr, yr));
         }
         cand.z0 = Percentile(lift, 0.5);
         double sum = cap2 * static_cast<double>(sample.size() - lift.size());  // off the plate

@@ -67,7 +67,7 @@ struct LmOptions {
   // fit into the final stage's basin, which a few hundred thousand points locate as well as
   // millions: at full density (4.2 M points) the 0.3 mm stage on every 15th profile instead
   // of every 4th took 0.31 s instead of 1.10 s, and the final stage ended at the same
-  // solution within 0.010 std (docs/benchmarks.md, "A leaner kernel, capped wide stages").
+  // solution within 0.01 std (docs/benchmarks.md, "A leaner kernel, capped wide stages").
   // Below ~1.2 M points the strides above hold.
   int max_stage_points = 300000;
   // Coarse stages before the blend stages: the box-blurred plate (model/plate.h) with these

@@ -240,12 +240,12 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
   // enough, as long as at least 4 profiles per parameter of the scans' model (image_v: the
   // paper's 24; sensor_xz: sx, sz and the two poses) and min_stage_points remain.
   const size_t model_params = obs.sensor_xz ? kNumParams - kNumCameraIntrinsics : kNumParams - 2;
+  const size_t n_points = obs.NumPoints();
   const size_t most =
       std::min<size_t>(obs.profiles.size() / (4 * model_params),
-                       obs.NumPoints() / static_cast<size_t>(std::max(1, lm.min_stage_points)));
+                       n_points / static_cast<size_t>(std::max(1, lm.min_stage_points)));
   // And no stage before the final one takes more than max_stage_points points (the
   // stride's ceiling of N / max_stage_points, within the floors above).
-  const size_t n_points = obs.NumPoints();
   const size_t cap = static_cast<size_t>(std::max(1, lm.max_stage_points));
   const size_t at_least = (n_points + cap - 1) / cap;
   for (size_t k = 0; k < plan.size(); ++k) {

@@ -74,7 +74,7 @@ PitchShiftResult SearchPitchShifts(const Observations& obs, const ParamVector& v
         s += cap2;
         continue;
       }
-      const double e = PlateHeight(plate, table, x, y, 0.0) - p[2];
+      const double e = ExactPlateHeight(plate, table, x, y) - p[2];
       s += std::min(e * e, cap2);
     }
     return s / (cap2 * static_cast<double>(n));

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <optional>
 #include <vector>
 
 #include "model/column_root.h"
@@ -161,7 +162,9 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
   // dP_S over the camera's intrinsics f .. dV (image_v: model/profilometer.h, the chain
   // composed at the normalized coordinates); sx, sz enter P_S linearly (sensor_xz), their
   // columns written directly.
-  const SensorPointJacobian sensor_jacobian(intrinsics);
+  // (Its Jets are built once per evaluation, and only where that Jacobian is wanted.)
+  std::optional<SensorPointJacobian> sensor_jacobian;
+  if (j_intrinsics != nullptr && x_ == nullptr) sensor_jacobian.emplace(intrinsics);
   double dps[3 * kNumCameraIntrinsics] = {};  // sensor_xz: zero
 
   using J2 = ceres::Jet<double, 2>;
@@ -173,7 +176,7 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
     } else if (j_intrinsics == nullptr) {  // only the pose's derivatives: P_S in double
       SensorPointFromPixel(intrinsics, trig, static_cast<double>(u_[i]), row.v, psv);
     } else {
-      sensor_jacobian(static_cast<double>(u_[i]), row.v, psv, dps);
+      (*sensor_jacobian)(static_cast<double>(u_[i]), row.v, psv, dps);
     }
     double rp[3];  // R P_S
     for (int k = 0; k < 3; ++k) {

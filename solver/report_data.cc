@@ -53,9 +53,10 @@ ReportData BuildReportData(const ScanSet& scans, const ParamVector& values,
   d.accepted.resize(d.points.size());
   const double gate =
       std::isfinite(gate_mm) && gate_mm > 0.0 ? gate_mm : std::numeric_limits<double>::infinity();
+  const GrooveTable table(plate);
   for (size_t i = 0; i < d.points.size(); ++i) {
     const auto& p = d.points[i].p;
-    d.deviation[i] = ExactPlateHeight(plate, p[0], p[1]) - p[2];
+    d.deviation[i] = ExactPlateHeight(plate, table, p[0], p[1]) - p[2];
     d.accepted[i] = std::abs(d.deviation[i]) < gate;  // false for NaN and infinity
   }
   DeviationStats& st = d.stats;

@@ -144,6 +144,7 @@ TEST(ProfilometerTest, SensorPointJacobianMatchesAutodiff) {
       double point[3], d[3 * kNumCameraIntrinsics];
       jacobian(u, v, point, d);
       for (int r = 0; r < 3; ++r) {
+        // The point: the same operations in double as in the Jets' values (rounding only).
         EXPECT_NEAR(point[r], ref[r].a, 1e-12 * (1.0 + std::abs(ref[r].a))) << u << " " << v;
         for (int c = 0; c < kNumCameraIntrinsics; ++c) {
           EXPECT_NEAR(d[r * kNumCameraIntrinsics + c], ref[r].v[c],
@@ -158,7 +159,8 @@ TEST(ProfilometerTest, SensorPointJacobianMatchesAutodiff) {
 // A hand-computed column: at the principal point (x = y = 0, theta = 0) a change of cU moves
 // x by -dU/f, u_N = -x by +dU/f, and Y_S = Y_C = -Z_C u_N with Z_C = L / tan(alpha) there, so
 // dY_S/dcU = -(L / tan alpha) (dU / f); nothing else moves Y_S at first order but f and dU
-// (x = 0 makes those zero too) and the distortion's terms vanish with r = 0.
+// (x = 0 makes those zero too) and the distortion's terms vanish with r = 0. The value is
+// ~0.1 mm/px from a handful of operations, so 1e-14 is 1e-13 relative: rounding with room.
 TEST(ProfilometerTest, SensorPointJacobianHandComputed) {
   const ParamVector p = DefaultParamValues();
   const SensorPointJacobian jacobian(p.data());
