@@ -170,11 +170,15 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
                                 : options.lm.final_stage_residual;
   const PlateSurface surface(options.lm.blend_schedule_mm.back());
   const PointLoss loss = FinalStageLoss(options, *result);
+  // The columns wanted: the free parameters (the gauge's holds among them) and the fixed ones
+  // with a stated u (their sensitivities).
+  ParamFlags wanted = options.optimize;
+  for (int i = 0; i < kNumParams; ++i) wanted[i] = wanted[i] || options.stated_u[i] > 0.0;
   // LM's final stage in the detection form: its roots the starts of the Newton here (empty
   // for Powell and the height form).
   const InformationSums sums =
       AccumulateInformation(obs, result->values, options.plate, surface, loss, form,
-                            options.uncertainty, options.lm.threads, &rows);
+                            options.uncertainty, options.lm.threads, &rows, &wanted);
   // The gauge held by the solve, searched again at the solution (solver/gauge.h): the held
   // parameters still on an exactly null direction leave the covariance.
   ParamFlags free = options.optimize;

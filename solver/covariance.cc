@@ -115,13 +115,16 @@ struct ScanSums {
 
 // The columns of J that the observations' kind can fill (image_v: every camera intrinsic and
 // the poses, never sx, sz; sensor_xz: sx, sz and the poses): the others are zero by
-// construction, so the block products below leave them out.
-std::vector<int> StructuralColumns(bool sensor_xz) {
+// construction, so the block products below leave them out. With `wanted`, an intrinsic it
+// does not name is left out too (AccumulateInformation); the poses' columns always stay.
+std::vector<int> StructuralColumns(bool sensor_xz, const ParamFlags* wanted) {
   std::vector<int> cols;
   for (int c = 0; c < P; ++c) {
+    const bool intrinsic = c >= kIntrinsicOffset && c < kIntrinsicOffset + kNumIntrinsics;
     const bool camera = c >= kIntrinsicOffset && c < kIntrinsicOffset + kNumCameraIntrinsics;
     const bool factory = c == kSX || c == kSZ;
     if ((sensor_xz && camera) || (!sensor_xz && factory)) continue;
+    if (intrinsic && wanted != nullptr && !(*wanted)[c]) continue;
     cols.push_back(c);
   }
   return cols;
@@ -159,7 +162,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
                     const PlateSurface& surface, const PointLoss& loss, ResidualForm form,
                     const std::array<bool, kNumPlateTolerances>& tolerances,
                     const UncertaintyOptions& options, const FinalStageRows* final_rows,
-                    ScanSums* out) {
+                    const ParamFlags* wanted, ScanSums* out) {
   const double* intr = values.data() + kIntrinsicOffset;
   const double* he = values.data() + kHandEyeOffset;
   const double* pl = values.data() + kPlateOffset;
@@ -167,7 +170,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
   const Rigid3<double> flange_from_sensor = RigidFromPose(he);
   const Rigid3<double> base_from_plate = RigidFromPose(pl);
   ScanInformation& info = out->info;
-  const std::vector<int> cols = StructuralColumns(obs.sensor_xz);
+  const std::vector<int> cols = StructuralColumns(obs.sensor_xz, wanted);
   const std::vector<int> intr_cols = IntrinsicColumns(cols);
   const int q = static_cast<int>(cols.size());
   const int K = q + 4;
@@ -329,7 +332,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
                                       const PlateGeometry& plate, const PlateSurface& surface,
                                       const PointLoss& loss, ResidualForm form,
                                       const UncertaintyOptions& options, int threads,
-                                      const FinalStageRows* rows) {
+                                      const FinalStageRows* rows, const ParamFlags* wanted) {
   CHECK(loss.kind != PointLoss::Kind::kCauchy) << "no final-stage covariance under Cauchy";
   CHECK(rows == nullptr || rows->empty() || rows->roots.size() == obs.NumPoints());
   const std::array<bool, kNumPlateTolerances> tolerances = {options.u_plate_pitch_mm > 0.0,
@@ -345,7 +348,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
       [&](size_t begin, size_t end) {
         for (size_t s = begin; s < end; ++s) {
           AccumulateScan(obs, by_scan[s], values, plate, surface, loss, form, tolerances, options,
-                         rows, &per_scan[s]);
+                         rows, wanted, &per_scan[s]);
         }
       },
       1);  // one scan per chunk: 15 scans share the threads

@@ -233,12 +233,19 @@ struct FinalStageRows {
 // H, B, ... over the final stage's points (see the header comment), with the final stage's
 // residual form (the detection form's scales taken at `values`; `rows`, when given, the
 // starts of the Newton there) and loss: Gated(g), Huber(c) or Squared (every point counts;
-// Cauchy is not a final stage's loss).
+// Cauchy is not a final stage's loss). `wanted`, when given: the intrinsics whose columns
+// are needed (a calibration's free ones and those with a stated u); the others' rows and
+// columns of H, B, R, ... are left zero, and each point's row is 6 numbers shorter with six
+// intrinsics held (the factor's 2 n K^2 flops: K = 13 instead of 19; docs/benchmarks.md,
+// "Page faults, and fewer columns in the uncertainty"). The poses' columns are always
+// summed (the robot's terms need the plate's). nullptr: every column the observations' kind
+// fills (plan and verify look at parameters a calibration held).
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
                                       const PointLoss& loss, ResidualForm form,
                                       const UncertaintyOptions& options, int threads,
-                                      const FinalStageRows* rows = nullptr);
+                                      const FinalStageRows* rows = nullptr,
+                                      const ParamFlags* wanted = nullptr);
 
 // R alone (R^T R = J^T J over every kNumParams column, J the residuals' Jacobian with plain
 // squares, every point with a finite residual), over every `profile_stride`-th profile: what

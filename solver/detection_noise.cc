@@ -1,6 +1,7 @@
 #include "solver/detection_noise.h"
 
 #include <ceres/jet.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +27,8 @@ void AppendSecondDifferences(std::vector<std::pair<double, double>> points,
 }
 
 DetectionNoise MeasureDetectionNoise(const Observations& obs, const ParamVector& values,
-                                     const PlateGeometry& plate, int threads) {
+                                     const PlateGeometry& plate, int threads, int profile_stride) {
+  CHECK_GE(profile_stride, 1);
   using J1 = ceres::Jet<double, 1>;
   using J2 = ceres::Jet<double, 2>;
   // The chain in double per profile, the Jet only on v (the slope de/dv).
@@ -37,6 +39,7 @@ DetectionNoise MeasureDetectionNoise(const Observations& obs, const ParamVector&
   ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
     std::vector<std::pair<double, double>> flat;
     for (size_t k = begin; k < end; ++k) {
+      if (k % static_cast<size_t>(profile_stride) != 0) continue;
       const ProfileObservation& po = obs.profiles[k];
       const Rigid3<double> T = PlateFromSensor(values.data() + kHandEyeOffset,
                                                values.data() + kPlateOffset, po.base_from_flange);

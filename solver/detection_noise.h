@@ -40,10 +40,12 @@ struct DetectionNoise {
 // appended to `d` (the points are sorted by a first).
 void AppendSecondDifferences(std::vector<std::pair<double, double>> points, std::vector<double>* d);
 
-// sigma_v over every profile of obs at `values`, the profiles shared among `threads` threads
-// (0: all cores; the result does not depend on it: a median does not depend on the order).
+// sigma_v over every `profile_stride`-th profile of obs (1: all of them) at `values`, the
+// profiles shared among `threads` threads (0: all cores; the result does not depend on it: a
+// median does not depend on the order).
 DetectionNoise MeasureDetectionNoise(const Observations& obs, const ParamVector& values,
-                                     const PlateGeometry& plate, int threads = 0);
+                                     const PlateGeometry& plate, int threads = 0,
+                                     int profile_stride = 1);
 
 }  // namespace lpcal
 

@@ -262,6 +262,9 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
 
 namespace {
 
+// The least points the final stage's Huber measures sigma_v from (PerPointHuber).
+constexpr size_t kLossNoisePoints = 1000000;
+
 // The final stage's automatic Huber with its per-point scale (solver/point_loss.h): sigma_v
 // measured from the flat-top second differences (solver/detection_noise.h) and tau from the
 // residuals; one c (FinalStageLoss) where sigma_v cannot be measured.
@@ -270,7 +273,14 @@ PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& optio
                         const PlateSurface& surface, int profile_stride, int threads,
                         const CalibrationProblem& cp, const std::vector<double>& slopes,
                         const std::function<double()>& robust_sigma) {
-  const DetectionNoise noise = MeasureDetectionNoise(obs, cp.values(), options.plate, threads);
+  // sigma_v from every k-th profile, at least kLossNoisePoints points: here it only sets the
+  // loss' scale (the result's sigma_v is measured again at the solution over every profile,
+  // solver/covariance.h); a median of the ~0.6 M triplets of 1 M points is good to ~0.2 %
+  // (1.25 / sqrt(n)), against the factor 3 the loss puts on it.
+  const int noise_stride =
+      static_cast<int>(std::max<size_t>(1, obs.NumPoints() / kLossNoisePoints));
+  const DetectionNoise noise =
+      MeasureDetectionNoise(obs, cp.values(), options.plate, threads, noise_stride);
   auto one_c = [&] { return FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm); };
   if (noise.triplets < kMinNoiseTriplets || !(noise.sigma_v > 0.0)) return one_c();
   // tau from every k-th profile of the stage's, about kResidualFloorPoints points (a residual
@@ -289,10 +299,13 @@ PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& optio
   }
   CHECK_EQ(e_slopes.size(), e.size());
   const double tau = ResidualFloor(e, e_slopes, noise.sigma_v);
+  // s_ref from every k-th point, about kResidualFloorPoints of them (as tau: a median of 1e5
+  // is good to ~0.4 %; over all 4.2 M points at full density it cost 0.2 s).
+  const size_t k_points = std::max<size_t>(1, slopes.size() / kResidualFloorPoints);
   std::vector<double> magnitude;
-  magnitude.reserve(slopes.size());
-  for (double s : slopes) {
-    if (std::isfinite(s)) magnitude.push_back(std::abs(s));
+  magnitude.reserve(slopes.size() / k_points + 1);
+  for (size_t i = 0; i < slopes.size(); i += k_points) {
+    if (std::isfinite(slopes[i])) magnitude.push_back(std::abs(slopes[i]));
   }
   if (magnitude.empty()) return one_c();
   const double k = options.lm.huber_auto_factor;
@@ -439,6 +452,7 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
   bool gauge_searched = false;
   // The final stage's gate comes from the DEV after the stage before it (or at the start).
   DevSummary dev = context.initial_dev;
+  bool dev_exact = true;  // dev over every point
   const bool shift_search = options.lm.pitch_shift_search && PitchShiftApplies(options.optimize);
   PitchShiftOptions po;
   po.cap_mm = options.gate.max_dz_mm;
@@ -453,10 +467,11 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
     }
     StageRecord stage = SolveStage(obs, held, context, threads, ls, static_cast<int>(s), stages,
                                    dev, &cp, &outcome);
-    // Every point for the last two stages (the final one's gate, the result's DEV), the
-    // stage's own profiles before them (a record; 0.2 s a pass at full density).
-    const bool exact = s + 2 >= plan.size();
-    dev = ExactDev(obs, cp.values(), options, exact ? 1 : ls.profile_stride);
+    // Every point for the final stage (the result's DEV) and, when the final stage is gated,
+    // for the stage before it (its gate); the stage's own profiles otherwise (a record; 0.1 s
+    // a pass at full density). A plan that stops early gets its exact DEV after the loop.
+    dev_exact = s + 1 == plan.size() || (s + 2 == plan.size() && options.lm.final_stage_gated);
+    dev = ExactDev(obs, cp.values(), options, dev_exact ? 1 : ls.profile_stride);
     stage.dev_mm = dev.dev_mm;
     outcome.stages.push_back(stage);
     if (!shift_search || ls.extrinsics_only || !outcome.usable || outcome.cancelled) continue;
@@ -469,6 +484,7 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
       ++reruns;
       cp.set_values(ShiftPlateByPitches(cp.values(), options.plate, shift.shift_x, shift.shift_y));
       dev = ExactDev(obs, cp.values(), options);
+      dev_exact = true;
       next = s;  // the same stage again, from the moved plate
       continue;
     }
@@ -489,6 +505,7 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
     }
   }
   outcome.values = cp.values();
+  if (!dev_exact) dev = ExactDev(obs, cp.values(), options);
   if (!outcome.stages.empty()) outcome.dev = dev;  // at the values after the last stage run
   return outcome;
 }

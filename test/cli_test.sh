@@ -171,7 +171,9 @@ for n in 1 2; do
   sed '/"timing": {/,$d' "$WORK/same.json" > "$WORK/same$n.txt"
 done
 cmp -s "$WORK/same1.txt" "$WORK/same2.txt" || fail "two identical runs gave different results"
-grep -q '"scans_sha256": "[0-9a-f]\{64\}"' "$WORK/same.json" || fail "no SHA-256 of the scans"
+# The scans' SHA-256 (taken beside the parse, tools/common.cc) against coreutils' sha256sum.
+sum=$(sha256sum "$WORK/scans.json" | cut -d' ' -f1)
+grep -q "\"scans_sha256\": \"$sum\"" "$WORK/same.json" || fail "the scans' SHA-256 is not sha256sum's"
 
 # Usage and input errors: exit 2, a message, no output file.
 expect_exit 2 "no command" "$LPCAL"

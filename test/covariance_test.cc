@@ -520,6 +520,59 @@ TEST(CovarianceTest, TwistFormSumsEqualThePerPointDefinitions) {
 
 // theta turns {S} about Z_S exactly as the hand-eye rotation can: with both free the
 // analysis names a null direction through theta and recommends fixing theta.
+// The intrinsics a calibration holds (and states no u for) left out of the sums
+// (AccumulateInformation's `wanted`, what Calibrate passes): the kept rows and columns of H,
+// B, H_s and J^T r are those of the sums over every column, the left-out ones zero, and the
+// covariance of the free parameters the same.
+TEST(CovarianceTest, HeldIntrinsicsLeftOutChangeNothingKept) {
+  const SimulationOptions so = SmallSimulation("paper", 4);
+  const SimulationOutput sim = Simulate(so);
+  const Observations obs = BuildObservations(sim.scans, {}, {});
+  const CalibrationOptions options;  // f, alpha, L, k1, p1, p2 and both poses free
+  const PlateSurface surface(0.005);
+  const PointLoss loss = PointLoss::Huber(0.004);
+  const InformationSums all =
+      AccumulateInformation(obs, so.truth, options.plate, surface, loss, ResidualForm::kDetection,
+                            options.uncertainty, 2);
+  const InformationSums kept =
+      AccumulateInformation(obs, so.truth, options.plate, surface, loss, ResidualForm::kDetection,
+                            options.uncertainty, 2, nullptr, &options.optimize);
+  ASSERT_GT(kept.pulled, 0u);  // the pulled points' sums O are compared too
+  const double h_max = all.H.cwiseAbs().maxCoeff(), b_max = all.B.cwiseAbs().maxCoeff();
+  int held = 0;
+  for (int a = 0; a < P; ++a) {
+    const bool camera = a >= kIntrinsicOffset && a < kIntrinsicOffset + kNumCameraIntrinsics;
+    if (camera && !options.optimize[a]) {
+      ++held;
+      EXPECT_EQ(kept.H.row(a).cwiseAbs().maxCoeff(), 0.0) << a;
+      EXPECT_EQ(kept.B.row(a).cwiseAbs().maxCoeff(), 0.0) << a;
+      continue;
+    }
+    if (!camera && a < kIntrinsicOffset + kNumIntrinsics) continue;  // sx, sz: never filled
+    for (int b = 0; b < P; ++b) {
+      const bool b_camera = b >= kIntrinsicOffset && b < kIntrinsicOffset + kNumCameraIntrinsics;
+      if (b < kIntrinsicOffset + kNumIntrinsics && !(b_camera && options.optimize[b])) continue;
+      // The same sums in another order of the QR's columns: rounding, ~1e-16 of the largest
+      // entry per point over 1e5 points; 1e-9 leaves four orders of margin.
+      EXPECT_NEAR(kept.H(a, b), all.H(a, b), 1e-9 * h_max) << a << ", " << b;
+      EXPECT_NEAR(kept.B(a, b), all.B(a, b), 1e-9 * b_max) << a << ", " << b;
+      EXPECT_NEAR(kept.Hs(a, b), all.Hs(a, b), 1e-9 * all.Hs.cwiseAbs().maxCoeff()) << a;
+      EXPECT_NEAR(kept.O(a, b), all.O(a, b), 1e-9 * all.O.cwiseAbs().maxCoeff()) << a;
+    }
+    EXPECT_NEAR(kept.Jr[a], all.Jr[a], 1e-9 * all.Jr.cwiseAbs().maxCoeff()) << a;
+  }
+  EXPECT_EQ(held, 6);  // cU, cV, theta, k2, dU, dV
+  const CovarianceEstimate ca =
+      CovarianceFromInformation(all, options.optimize, options.weight, options.uncertainty);
+  const CovarianceEstimate ck =
+      CovarianceFromInformation(kept, options.optimize, options.weight, options.uncertainty);
+  ASSERT_TRUE(ca.computed && ck.computed);
+  for (int i : ca.params) {
+    // H's 1e-9 through a condition number below ~1e4 of the normalized H: 1e-5 at most.
+    EXPECT_NEAR(ck.Std(i), ca.Std(i), 1e-5 * ca.Std(i)) << ParamName(i);
+  }
+}
+
 TEST(IdentifiabilityTest, ThetaWithHandEyeRotationIsNamed) {
   const SimulationOutput sim = Simulate(SmallSimulation("detection-only", 8));
   CalibrationOptions o;

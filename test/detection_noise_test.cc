@@ -75,5 +75,29 @@ TEST(DetectionNoiseTest, MeasuresTheSimulatedNoiseThroughTheRobotsError) {
   }
 }
 
+// Every k-th profile (the final stage's loss takes sigma_v so, solver/lm_calibration.cc): the
+// same second differences as the observations cut down to those profiles by hand, so the
+// same sigma_v to the bit; and a quarter of the profiles still measures the simulated 0.1 px.
+TEST(DetectionNoiseTest, EveryKthProfile) {
+  const SimulationOptions so = SmallSimulation("detection-only", 12);
+  const SimulationOutput sim = Simulate(so);
+  const CalibrationOptions options;
+  const Observations obs = BuildObservations(sim.scans, options.clip, options.reduction);
+  Observations cut = obs;
+  cut.profiles.clear();
+  for (size_t k = 0; k < obs.profiles.size(); k += 4) cut.profiles.push_back(obs.profiles[k]);
+  const DetectionNoise strided = MeasureDetectionNoise(obs, so.truth, options.plate, 2, 4);
+  const DetectionNoise by_hand = MeasureDetectionNoise(cut, so.truth, options.plate, 1);
+  const DetectionNoise all = MeasureDetectionNoise(obs, so.truth, options.plate, 2);
+  EXPECT_EQ(strided.triplets, by_hand.triplets);
+  EXPECT_EQ(strided.sigma_v, by_hand.sigma_v);
+  std::printf("%zu of %zu profiles: %zu of %zu second differences\n", cut.profiles.size(),
+              obs.profiles.size(), strided.triplets, all.triplets);
+  EXPECT_LT(strided.triplets, all.triplets / 2);  // a quarter of the profiles
+  EXPECT_GT(strided.triplets, 2500u);
+  // 1.25 / sqrt(n) of the estimate at n > 2,500 is under 2.5 %: 8 % is over 3 of it.
+  EXPECT_NEAR(strided.sigma_v, 0.1, 0.008);
+}
+
 }  // namespace
 }  // namespace lpcal

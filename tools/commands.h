@@ -97,6 +97,9 @@ struct CommandInputs {
   CalibrationOptions options;
   ScanSet scans;
   std::optional<ParamVector> truth;
+  // The scans file's SHA-256, taken while it was parsed (a regular file: on a second thread,
+  // 0.2 s of a full-density calibration's 47 MB otherwise); empty: ProvenanceOf takes it.
+  std::string scans_sha256;
   const ParamVector* Truth() const { return truth ? &*truth : nullptr; }
 };
 // Reads --scans, --config (or a result) and --truth; applies the overrides --threads,

@@ -1,9 +1,11 @@
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <sstream>
 #include <utility>
 
@@ -171,7 +173,15 @@ CommandInputs ReadCommandInputs(const Args& args, const std::vector<std::string>
   const std::string error = in.options.Check(flags.require_free);
   if (!error.empty()) throw UsageError(error);
   if (args.Has("truth")) in.truth = ReadParameterValues(args.Get("truth"));
+  // A regular file is hashed beside the parse (the reader is single-threaded); a pipe only
+  // once it is read (ProvenanceOf), never by two readers.
+  struct stat st {};
+  std::future<std::string> scans_hash;
+  if (::stat(in.scans_path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    scans_hash = std::async(std::launch::async, Sha256OfFile, in.scans_path);
+  }
   in.scans = ReadScans(in.scans_path);
+  if (scans_hash.valid()) in.scans_sha256 = scans_hash.get();
   if (flags.check_data) CheckCalibrationInputs(in.scans, in.options, in.scans_path, in.config_path);
   // The parameters the scans' kind does not have held fixed (solver/data_checks.h); one
   // stated free was reported just above.
@@ -189,7 +199,7 @@ Provenance ProvenanceOf(const CommandInputs& in, const char* command, int argc, 
   return {in.scans_path,
           in.config_path,
           CommandLine(command, argc, argv),
-          Sha256OfFile(in.scans_path),
+          in.scans_sha256.empty() ? Sha256OfFile(in.scans_path) : in.scans_sha256,
           Sha256OfFile(in.config_path),
           in.scans.pose_convention};
 }
