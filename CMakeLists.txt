@@ -39,15 +39,6 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(simdjson 3.0 REQUIRED)  # the scans reader (io/scans_simdjson.h)
 
-# Revision recorded in every result file.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE LPCAL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT LPCAL_GIT_REVISION)
-  set(LPCAL_GIT_REVISION "unknown")
-endif()
-
 include(GNUInstallDirs)
 add_subdirectory(model)
 add_subdirectory(io)

@@ -15,16 +15,12 @@
 #ifndef LPCAL_VERSION
 #define LPCAL_VERSION "unknown"
 #endif
-#ifndef LPCAL_GIT_REVISION
-#define LPCAL_GIT_REVISION "unknown"
-#endif
 
 namespace lpcal {
 
 using ojson = nlohmann::ordered_json;
 
 const char* LpcalVersion() { return LPCAL_VERSION; }
-const char* LpcalGitRevision() { return LPCAL_GIT_REVISION; }
 
 namespace {
 

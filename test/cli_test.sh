@@ -174,6 +174,13 @@ cmp -s "$WORK/same1.txt" "$WORK/same2.txt" || fail "two identical runs gave diff
 # The scans' SHA-256 (taken beside the parse, tools/common.cc) against coreutils' sha256sum.
 sum=$(sha256sum "$WORK/scans.json" | cut -d' ' -f1)
 grep -q "\"scans_sha256\": \"$sum\"" "$WORK/same.json" || fail "the scans' SHA-256 is not sha256sum's"
+# The revision recorded is the tree's at the last build (cmake/GitRevision.cmake), not the
+# one at the last configure: HEAD, "-dirty" if a tracked file was edited.
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+if head=$(git -C "$SRC" rev-parse --short=12 HEAD 2>/dev/null); then
+  grep -q "\"git_revision\": \"$head\(-dirty\)\?\"" "$WORK/same.json" ||
+    fail "git_revision is not HEAD $head: $(grep -o '"git_revision": "[^"]*"' "$WORK/same.json")"
+fi
 
 # Usage and input errors: exit 2, a message, no output file.
 expect_exit 2 "no command" "$LPCAL"
