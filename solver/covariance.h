@@ -237,7 +237,7 @@ struct FinalStageRows {
 // are needed (a calibration's free ones and those with a stated u); the others' rows and
 // columns of H, B, R, ... are left zero, and each point's row is 6 numbers shorter with six
 // intrinsics held (the factor's 2 n K^2 flops: K = 13 instead of 19; docs/benchmarks.md,
-// "Page faults, and fewer columns in the uncertainty"). The poses' columns are always
+// "Page faults, and fewer passes over the points"). The poses' columns are always
 // summed (the robot's terms need the plate's). nullptr: every column the observations' kind
 // fills (plan and verify look at parameters a calibration held).
 InformationSums AccumulateInformation(const Observations& obs, const ParamVector& values,
