@@ -133,6 +133,12 @@ expect_exit 0 "bench basin" "$LPCAL" bench --basin --starts 1 --rotation-spread 
 grep -q "basin: 1 of 1 starts reached the truth (every free parameter within 10 reported std)" "$WORK/out" ||
   fail "bench --basin summary"
 grep -q "starts within +-2 deg / +-3 mm (hand-eye, plate)" "$WORK/out" || fail "bench --basin spreads"
+for mode in single basin; do  # they write no file: --out is refused, not ignored
+  expect_exit 2 "bench $mode --out" "$LPCAL" bench --$mode --scans "$WORK/scans.json" \
+    --config "$WORK/config.json" --truth "$WORK/truth.json" --out "$WORK/b.json"
+  expect_msg "--$mode prints its table on stdout and writes none" "bench $mode --out"
+  [ -e "$WORK/b.json" ] && fail "bench $mode --out wrote a file"
+done
 expect_exit 2 "basin without truth" "$LPCAL" bench --basin --scans "$WORK/scans.json" --config "$WORK/config.json"
 expect_msg "--basin needs --truth" "basin without truth"
 expect_exit 2 "basin bad pose" "$LPCAL" bench --basin --poses hand-eye,flange --scans "$WORK/scans.json" \

@@ -207,7 +207,8 @@ int RunBench(int argc, char** argv) {
       {{"scans", "FILE", "scans (lpcal-scans/1)", ""},
        {"config", "FILE", "configuration (lpcal-config/1)", ""},
        {"truth", "FILE", "true parameters (simulations): errors in the JSON", ""},
-       {"out", "FILE", "benchmark report (lpcal-bench/1 JSON)", "bench.json"},
+       {"out", "FILE", "benchmark report (lpcal-bench/1 JSON; not with --single, --basin)",
+        "bench.json"},
        {"plot", "FILE", "Figure-10 style plot (SVG); default: --out with .svg", ""},
        {"reductions", "LIST", "reduction factors dNxdM, comma-separated",
         "8x8,16x8,32x16,64x32,128x64"},
@@ -232,6 +233,13 @@ int RunBench(int argc, char** argv) {
   const bool single = args.Flag("single");
   const bool basin = args.Flag("basin");
   if (single && basin) throw UsageError("--single and --basin exclude each other");
+  // They print their tables and write no file: a report asked of them is refused, not
+  // silently left unwritten.
+  if ((single || basin) && (args.Has("out") || args.Has("plot"))) {
+    throw UsageError(std::string("--out and --plot are the Figure-10 benchmark's files; --") +
+                     (single ? "single" : "basin") +
+                     " prints its table on stdout and writes none (redirect it)");
+  }
   BasinOptions basin_options;
   if (basin) {
     if (!args.Has("truth")) throw UsageError("--basin needs --truth (the simulation's truth.json)");
