@@ -275,7 +275,8 @@ PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& optio
                         const std::function<double()>& robust_sigma) {
   // sigma_v from every k-th profile, at least kLossNoisePoints points: here it only sets the
   // loss' scale (the result's sigma_v is measured again at the solution over every profile,
-  // solver/covariance.h); a median of the ~0.6 M triplets of 1 M points is good to ~0.2 %
+  // solver/covariance.h); at full density every 4th profile holds about a quarter of
+  // the 263,207 second differences measured over all of them, so a median good to ~0.5 %
   // (1.25 / sqrt(n)), against the factor 3 the loss puts on it.
   const int noise_stride =
       static_cast<int>(std::max<size_t>(1, obs.NumPoints() / kLossNoisePoints));

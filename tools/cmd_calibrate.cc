@@ -40,7 +40,9 @@ int RunCalibrate(int argc, char** argv) {
     if (!extra.empty() && extra == out_path)
       throw UsageError("--report and --ply must differ from --out");
   }
-  const CommandInputs in = ReadCommandInputs(args, {out_path, report_path, ply_path});
+  InputFlags flags;
+  flags.hash_scans = true;  // the result's provenance
+  const CommandInputs in = ReadCommandInputs(args, {out_path, report_path, ply_path}, flags);
   const CalibrationOptions& options = in.options;
   const Provenance prov = ProvenanceOf(in, "calibrate", argc, argv);
 

@@ -35,6 +35,7 @@ int RunLocate(int argc, char** argv) {
   flags.require_free = false;
   flags.check_data = false;
   flags.default_config = calib_path;
+  flags.hash_scans = true;  // the located file's provenance
   CommandInputs in = ReadCommandInputs(args, {out_path}, flags);
   CalibrationOptions& options = in.options;
   const ParamVector calibrated = ReadParameterValues(calib_path);

@@ -91,14 +91,16 @@ struct InputFlags {
   bool require_free = true;    // the configuration must free a parameter (calibrate)
   bool check_data = true;      // the data checks of solver/data_checks.h
   std::string default_config;  // used when --config is absent (empty: --config required)
+  bool hash_scans = false;     // the scans' SHA-256 beside the parse (ProvenanceOf's users)
 };
 struct CommandInputs {
   std::string scans_path, config_path;
   CalibrationOptions options;
   ScanSet scans;
   std::optional<ParamVector> truth;
-  // The scans file's SHA-256, taken while it was parsed (a regular file: on a second thread,
-  // 0.2 s of a full-density calibration's 47 MB otherwise); empty: ProvenanceOf takes it.
+  // The scans file's SHA-256, taken while it was parsed when InputFlags::hash_scans asks (a
+  // regular file: on a second thread, 0.2 s of CPU for a full-density calibration's 47 MB);
+  // empty: ProvenanceOf takes it.
   std::string scans_sha256;
   const ParamVector* Truth() const { return truth ? &*truth : nullptr; }
 };

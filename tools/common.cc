@@ -177,7 +177,7 @@ CommandInputs ReadCommandInputs(const Args& args, const std::vector<std::string>
   // once it is read (ProvenanceOf), never by two readers.
   struct stat st {};
   std::future<std::string> scans_hash;
-  if (::stat(in.scans_path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+  if (flags.hash_scans && ::stat(in.scans_path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
     scans_hash = std::async(std::launch::async, Sha256OfFile, in.scans_path);
   }
   in.scans = ReadScans(in.scans_path);

@@ -30,9 +30,10 @@ namespace {
 // 1 GiB the heap keeps what it was given, so each page faults once. Then the heap's first
 // kHugeHeap bytes are claimed by one block freed at once (untouched: no memory is used until
 // it is written) and advised for transparent huge pages (Linux' "madvise" mode, as
-// io/file_text.h does for the scans' bytes), so that the heap faults in 2 MB pages there:
-// 512 times fewer faults. Measured on the README's full-density detection-only simulation
-// (docs/benchmarks.md, "Page faults"), the same result to the bit each way. Memory is
+// io/file_text.h does for the scans' bytes), so that the heap faults in 2 MB pages there.
+// Measured on the README's full-density detection-only simulation (docs/benchmarks.md,
+// "Page faults"): 122,000 minor faults before, 64,000 with the thresholds, ~1,500 with the
+// huge-page heap, the same result to the bit each way. Memory is
 // returned when the command ends. Where THP is off the advice does nothing; under
 // AddressSanitizer (scripts/test-sanitizers.sh), whose allocator is its own, nothing is done.
 void KeepHeapInHugePages() {
