@@ -1,10 +1,12 @@
 #include "io/result_io.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/config_io.h"
@@ -224,6 +226,13 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                      {"kurtosis", NumberOrNull(r.final_dev.kurtosis)}};
   ojson stages = ojson::array();
   for (const StageRecord& s : r.stages) {
+    // Each profile's own k tau_j (solver/point_loss.h), summarized: its least, median, largest.
+    ojson profile_floors = nullptr;
+    if (s.loss_profile_floor_mm && !s.loss_profile_floor_mm->empty()) {
+      std::vector<double> f = *s.loss_profile_floor_mm;
+      std::sort(f.begin(), f.end());
+      profile_floors = {{"min", f.front()}, {"median", f[f.size() / 2]}, {"max", f.back()}};
+    }
     stages.push_back({{"blend_mm", s.blend_mm},
                       {"blur_mm", s.blur_mm},
                       {"extrinsics_only", s.extrinsics_only},
@@ -231,6 +240,7 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                       {"loss_scale_mm", s.loss_scale_mm},
                       {"loss_detection_px", s.loss_detection_px},
                       {"loss_floor_mm", s.loss_floor_mm},
+                      {"loss_floor_profiles_mm", profile_floors},
                       {"profile_stride", s.profile_stride},
                       {"gate_mm", s.gate_mm},
                       {"residual", ToString(s.residual)},

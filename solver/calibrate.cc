@@ -149,10 +149,12 @@ PointLoss FinalStageLoss(const CalibrationOptions& options, const CalibrationRes
   if (options.method == SolverMethod::kLm && !options.lm.final_stage_gated &&
       !result.stages.empty()) {
     const StageRecord& last = result.stages.back();
-    return last.loss == LossType::kHuber
-               ? PointLoss::Huber(last.loss_scale_mm, last.loss_detection_px, last.loss_floor_mm,
-                                  last.loss_detection_px > 0.0 ? options.gate.max_dz_mm : 0.0)
-               : PointLoss::Squared();
+    if (last.loss != LossType::kHuber) return PointLoss::Squared();
+    PointLoss huber =
+        PointLoss::Huber(last.loss_scale_mm, last.loss_detection_px, last.loss_floor_mm,
+                         last.loss_detection_px > 0.0 ? options.gate.max_dz_mm : 0.0);
+    huber.profile_floor_mm = last.loss_profile_floor_mm;
+    return huber;
   }
   return PointLoss::Gated(result.gate_mm);
 }

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,7 +46,9 @@ struct StageRecord {
   double loss_scale_mm = 0.0;       // its scale c (solver/point_loss.h); 0: no such loss
   double loss_detection_px = 0.0;   // > 0: Huber's per-point scale (point_loss.h): k sigma_v
   double loss_floor_mm = 0.0;       // and k tau
-  double gate_mm = 0.0;             // > 0: squares gated at this |e| (the final stage)
+  // and k tau_j of each profile (point_loss.h; unset: loss_floor_mm for every profile)
+  std::shared_ptr<const std::vector<double>> loss_profile_floor_mm;
+  double gate_mm = 0.0;  // > 0: squares gated at this |e| (the final stage)
   ResidualForm residual = ResidualForm::kHeight;  // solver/profile_cost.h
   int profile_stride = 1;                         // every n-th profile was used in this stage
   int iterations = 0;

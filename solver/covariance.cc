@@ -238,10 +238,11 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
     W.resize(n, Kr - 1);
     Hg_reduced.setZero();
     int rows = 0;
+    const PointLoss profile_loss = loss.ForProfile(k);
     for (int i = 0; i < n; ++i) {
       const double e = std::abs(r[i]);
       const bool gated = loss.kind == PointLoss::Kind::kGated;
-      const double c = loss.AtSlope(scales[i]).scale;  // Huber's per-point c_i (point_loss.h)
+      const double c = profile_loss.AtSlope(scales[i]).scale;  // Huber's c_i (point_loss.h)
       const bool inside =
           loss.kind == PointLoss::Kind::kSquared || (gated ? e < loss.scale : e <= c);
       if (!inside && (gated || !std::isfinite(r[i]))) continue;  // no residual, no slope

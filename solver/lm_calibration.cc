@@ -177,7 +177,7 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
   profile_costs_.assign(obs_.profiles.size(), nullptr);
   for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
     const ProfileObservation& p = obs_.profiles[k];
-    ProfileCost* profile = ProfileCost::Of(obs_, p, options_.plate, surface, loss,
+    ProfileCost* profile = ProfileCost::Of(obs_, p, options_.plate, surface, loss.ForProfile(k),
                                            detection ? scales_.data() + p.begin : nullptr);
     profile_costs_[k] = profile;
     if (detection && !kept.empty()) profile->KeepRoots(at, kept.data() + p.begin);
@@ -268,10 +268,14 @@ constexpr size_t kLossNoisePoints = 1000000;
 // The final stage's automatic Huber with its per-point scale (solver/point_loss.h): sigma_v
 // measured from the flat-top second differences (solver/detection_noise.h) and tau from the
 // residuals; one c (FinalStageLoss) where sigma_v cannot be measured.
-// `slopes`: CalibrationProblem::Slopes at cp's values (the stage's problem uses them too).
+// `slopes`, `roots`: CalibrationProblem::Slopes at cp's values and its roots v^_i (the stage's
+// problem uses them too); tau_j of each profile from its points' d_i = s_i (v_i - v^_i), the
+// detection residual the loss acts on (solver/profile_cost.h), tau over all of them for the
+// points without slope and the profiles too small for their own (point_loss.h).
 PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& options,
                         const PlateSurface& surface, int profile_stride, int threads,
                         const CalibrationProblem& cp, const std::vector<double>& slopes,
+                        const std::vector<double>& roots,
                         const std::function<double()>& robust_sigma) {
   // sigma_v from every k-th profile, at least kLossNoisePoints points: here it only sets the
   // loss' scale (the result's sigma_v is measured again at the solution over every profile,
@@ -314,7 +318,20 @@ PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& optio
   const double detection_px = k * noise.sigma_v, floor_mm = k * tau;
   const double c =
       std::max(options.lm.huber_min_scale_mm, std::hypot(detection_px * s_ref, floor_mm));
-  return PointLoss::Huber(c, detection_px, std::max(floor_mm, 0.0), options.gate.max_dz_mm);
+  PointLoss loss =
+      PointLoss::Huber(c, detection_px, std::max(floor_mm, 0.0), options.gate.max_dz_mm);
+  // Each profile's own tau_j (point_loss.h), from the points the stage holds.
+  CHECK_EQ(roots.size(), obs.NumPoints());
+  std::vector<double> d(obs.NumPoints(), std::nan(""));
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (std::isfinite(roots[i]) && std::isfinite(slopes[i]))
+      d[i] = slopes[i] * (obs.v[i] - roots[i]);
+  }
+  std::vector<double> floors =
+      ProfileResidualFloors(obs, d, slopes, noise.sigma_v, tau, profile_stride, threads);
+  for (double& f : floors) f *= k;
+  loss.profile_floor_mm = std::make_shared<const std::vector<double>>(std::move(floors));
+  return loss;
 }
 
 // One stage of the plan from cp's values: the loss (the gate after `dev_before` for the final
@@ -347,7 +364,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
                options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
                !obs.sensor_xz) {
       slopes = cp->Slopes(ls.surface, ls.profile_stride, &roots);
-      loss = PerPointHuber(obs, options, ls.surface, ls.profile_stride, threads, *cp, slopes,
+      loss = PerPointHuber(obs, options, ls.surface, ls.profile_stride, threads, *cp, slopes, roots,
                            robust_sigma);
     } else {
       loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
@@ -356,6 +373,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     stage.loss_scale_mm = loss.scale;
     stage.loss_detection_px = loss.detection_px;
     stage.loss_floor_mm = loss.floor_mm;
+    stage.loss_profile_floor_mm = loss.profile_floor_mm;
   }
   std::unique_ptr<ceres::Problem> problem =
       cp->Build(ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form,

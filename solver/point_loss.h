@@ -23,8 +23,11 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <memory>
+#include <vector>
 
 #include "solver/calibration_options.h"
+#include "solver/observations.h"
 #include "solver/types.h"
 
 namespace lpcal {
@@ -32,13 +35,21 @@ namespace lpcal {
 //
 // Per-point scale (Huber in the detection form's final stage, detection_px > 0): a point's
 // residual is the detection noise through its slope, s_i (v_i - v^_i) with std sigma_v |s_i|,
-// plus what the robot's per-scan error and the model leave (tau, mm, alike for every point):
-//   sigma_i = sqrt(sigma_v^2 s_i^2 + tau^2),   c_i = k sigma_i = sqrt((k sigma_v s_i)^2 + (k
-//   tau)^2)
-// (detection_px = k sigma_v, floor_mm = k tau). |s_i| = |de/dv| ranges 0.3-0.8 mm/px between
-// flats and groove walls: one c in mm clipped the wall points of a clean detection-only
-// simulation far more often than the flat ones (1.3 % of all points beyond c = 3 sigma,
-// against the 0.27 % of one Gaussian), and c |s_i| alone (tau = 0) clipped the flat points
+// plus what the robot's error and the model leave (tau_j, mm, alike for the points of one
+// profile j):
+//   sigma_i = sqrt(sigma_v^2 s_i^2 + tau_j^2),   c_i = k sigma_i = sqrt((k sigma_v s_i)^2 + (k
+//   tau_j)^2)
+// (detection_px = k sigma_v, floor_mm = k tau; profile_floor_mm[j] = k tau_j when each profile
+// has its own, ProfileResidualFloors). tau_j per profile, not one tau for all: a 6-axis arm's
+// error differs from pose to pose (its residual floor 0.035-0.19 mm over the 15 scans of one
+// simulated cell, docs/uncertainty.md), and with one tau Huber pulled 2-6 % of the points of
+// the cells with the larger errors (those where the arm's error was largest, the robot's
+// residuals taken for outliers) and p1's std came out 1.4x too large over 120 cells; with
+// tau_j 0.84 (docs/uncertainty.md, "Over 120 cells"). A gross outlier stays beyond its c_i
+// (the median of a profile's ~650 points does not follow a minority of them). |s_i| = |de/dv|
+// ranges 0.3-0.8 mm/px between flats and groove walls: one c in mm clipped the wall points of a
+// clean detection-only simulation far more often than the flat ones (1.3 % of all points beyond c =
+// 3 sigma, against the 0.27 % of one Gaussian), and c |s_i| alone (tau = 0) clipped the flat points
 // of a paper-robot simulation, whose residuals are mostly the robot's. A point without a
 // slope keeps `scale`, c at the median slope. Every c_i is at most cap_mm (> 0; the final
 // stage's: the gate's absolute maxDZ, gate.max_dz_mm: a residual beyond it is no measurement
@@ -50,16 +61,31 @@ struct PointLoss {
   double detection_px = 0.0;  // > 0: per-point scale (above): k sigma_v, px
   double floor_mm = 0.0;      // and k tau, mm
   double cap_mm = 0.0;        // > 0: the per-point c_i at most this (above)
+  // When set: k tau_j of each profile j of Observations::profiles (above), floor_mm for the
+  // profiles it does not reach; shared by the copies (one per profile cost).
+  std::shared_ptr<const std::vector<double>> profile_floor_mm;
 
   static PointLoss Squared() { return {}; }
-  static PointLoss Huber(double c) { return {Kind::kHuber, c}; }
+  static PointLoss Huber(double c) { return Of(Kind::kHuber, c); }
   // Per-point: c_i = min(sqrt((detection_px s_i)^2 + floor_mm^2), cap_mm); c (itself at most
   // cap_mm) for a point without slope.
   static PointLoss Huber(double c, double detection_px, double floor_mm, double cap_mm) {
-    return {Kind::kHuber, cap_mm > 0.0 ? std::min(c, cap_mm) : c, detection_px, floor_mm, cap_mm};
+    PointLoss l = Of(Kind::kHuber, cap_mm > 0.0 ? std::min(c, cap_mm) : c);
+    l.detection_px = detection_px;
+    l.floor_mm = floor_mm;
+    l.cap_mm = cap_mm;
+    return l;
   }
-  static PointLoss Cauchy(double c) { return {Kind::kCauchy, c}; }
-  static PointLoss Gated(double g) { return {Kind::kGated, g}; }
+  static PointLoss Cauchy(double c) { return Of(Kind::kCauchy, c); }
+  static PointLoss Gated(double g) { return Of(Kind::kGated, g); }
+
+  // The loss of the points of profile j (Observations::profiles[j]): floor_mm its own.
+  PointLoss ForProfile(size_t j) const {
+    PointLoss l = *this;
+    l.profile_floor_mm.reset();
+    if (profile_floor_mm && j < profile_floor_mm->size()) l.floor_mm = (*profile_floor_mm)[j];
+    return l;
+  }
 
   // The loss of a point of slope s (mm per px; NaN: none).
   PointLoss AtSlope(double s) const {
@@ -72,6 +98,13 @@ struct PointLoss {
       l.scale = std::sqrt(a * a + floor_mm * floor_mm);
       if (cap_mm > 0.0) l.scale = std::min(l.scale, cap_mm);
     }
+    return l;
+  }
+
+  static PointLoss Of(Kind kind, double scale) {
+    PointLoss l;
+    l.kind = kind;
+    l.scale = scale;
     return l;
   }
 
@@ -144,11 +177,23 @@ constexpr size_t kResidualFloorPoints = 100000;
 
 // tau of the header's per-point scale: the tau >= 0 at which the residuals e_i, divided by
 // sigma_i = sqrt(sigma_v^2 s_i^2 + tau^2), have the median |.| of a unit Gaussian (0.6745),
-// by bisection (the median falls as tau grows) to 1e-4 of tau, over every k-th point (at most
-// 1e5 of them); 0 when the detection noise alone already explains them. Points without a
-// finite slope are left out.
+// exactly (a bracket by bisection, then the root at the median point: a continuous function
+// of the residuals), over every k-th point (at most 1e5 of them); 0 when the detection noise
+// alone already explains them. Points without a finite slope are left out.
 double ResidualFloor(const std::vector<double>& e, const std::vector<double>& slopes,
                      double sigma_v);
+
+// A profile needs this many points with a finite residual and slope for its own tau_j (its
+// median then good to ~12 % (1.25 / sqrt(n)), against the factor k = 3 the loss puts on it).
+constexpr size_t kMinProfileFloorPoints = 100;
+
+// tau_j of each profile j of obs.profiles (the header): ResidualFloor over the profile's own
+// points, d (one residual per point of obs, NaN: none) and their slopes; `fallback` for a
+// profile with fewer than kMinProfileFloorPoints such points, or not among every
+// profile_stride-th. Deterministic for any thread count.
+std::vector<double> ProfileResidualFloors(const Observations& obs, const std::vector<double>& d,
+                                          const std::vector<double>& slopes, double sigma_v,
+                                          double fallback, int profile_stride, int threads);
 
 }  // namespace lpcal
 

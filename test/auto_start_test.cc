@@ -77,10 +77,11 @@ void ExpectTheCommonMinimum(const SimulationOptions& so, double outliers) {
   for (int i = kHandEyeOffset; i < kNumParams; ++i) from_truth.values[i] = so.truth[i];
   const CalibrationResult t = Calibrate(out.scans, from_truth);
   ASSERT_TRUE(t.converged);
-  // TOL_SAME: without outliers the two ends differ by the solver's tolerances (3e-8 std at
-  // most, measured on both cells); with them, the gate's accept-or-reject of points near it
-  // is discrete and the two paths end a few gated points apart (0.018 std at most, measured).
-  // Another minimum lies whole std or a plate pitch away.
+  // TOL_SAME: without outliers the two ends differ by the solver's tolerances and the final
+  // stage's per-profile loss floors taken at its start, which follow the start continuously
+  // (solver/point_loss.h: 6.5e-7 std at most, measured on both cells); with them, the gate's
+  // accept-or-reject of points near it is discrete and the two paths end a few gated points apart
+  // (0.018 std at most, measured). Another minimum lies whole std or a plate pitch away.
   const double tol_same = outliers > 0.0 ? 0.1 : 1e-4;
   for (int i = 0; i < kNumParams; ++i) {
     if (!a.optimized[i]) continue;

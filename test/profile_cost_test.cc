@@ -196,6 +196,104 @@ TEST(PointLossTest, PerPointHuberScale) {
   }
 }
 
+// ResidualFloor returns the root itself, not a bisection step: the median of
+// |e_i| / sqrt(sigma_v^2 s_i^2 + tau^2) at the returned tau is 0.6745 to rounding (counted
+// here by hand), and residuals scaled by 1 + 1e-9 move tau by about as much (a bisection to
+// a tolerance jumps by up to it when a step flips).
+TEST(PointLossTest, FloorIsTheRootNotABisectionStep) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  std::uniform_real_distribution<double> slope(0.3, 0.8);
+  std::vector<double> e(651), s(651);
+  for (size_t i = 0; i < e.size(); ++i) {
+    s[i] = slope(rng);
+    e[i] = std::hypot(0.1 * s[i], 0.04) * z(rng);
+  }
+  const double tau = ResidualFloor(e, s, 0.1);
+  ASSERT_GT(tau, 0.0);
+  const double z50 = 0.6744897501960817;
+  int below = 0, above = 0;  // standardized values below and above 0.6745 (beyond 1e-9)
+  size_t m = e.size();       // the median point
+  for (size_t i = 0; i < e.size(); ++i) {
+    const double v = std::abs(e[i]) / std::sqrt(0.01 * s[i] * s[i] + tau * tau);
+    below += v < z50 * (1.0 - 1e-9);
+    above += v > z50 * (1.0 + 1e-9);
+    if (std::abs(v / z50 - 1.0) <= 1e-9) m = i;
+  }
+  EXPECT_EQ(below, 325);  // 651 points: the median is the 326th, and it lies at 0.6745
+  EXPECT_EQ(above, 325);
+  ASSERT_LT(m, e.size());
+  std::vector<double> scaled = e;
+  for (double& x : scaled) x *= 1.0 + 1e-9;
+  // tau^2 = e_m^2 / 0.6745^2 - sigma_v^2 s_m^2, so d tau / tau = (1 + sigma_v^2 s_m^2 / tau^2)
+  // d e / e (1e-9 to 5e-9 here); to 1e-11, far above the rounding of 1e-16 over 1e-9.
+  const double expected = (1.0 + 0.01 * s[m] * s[m] / (tau * tau)) * 1e-9;
+  EXPECT_NEAR(ResidualFloor(scaled, s, 0.1) / tau - 1.0, expected, 1e-11);
+}
+
+// Each profile's own tau_j (solver/point_loss.h, ProfileResidualFloors): three profiles of
+// residuals built as above with tau 0, 0.05 and 0.2 mm (2,001 points each, as the exact
+// quantiles in a different order), one of 60 points (fewer than kMinProfileFloorPoints: the
+// fallback), and a point without residual (NaN) left out. Every other profile with stride 2:
+// the skipped ones get the fallback. ForProfile hands each profile its floor.
+TEST(PointLossTest, EachProfileItsOwnFloor) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> slope(0.3, 0.8);
+  const int n = 2001;
+  std::vector<double> quantile(n);
+  for (int j = 0; j < n; ++j) {  // Gaussian quantiles by bisection on erfc
+    const double p = (j + 0.5) / n;
+    double lo = -10.0, hi = 10.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+    }
+    quantile[j] = 0.5 * (lo + hi);
+  }
+  const std::vector<double> taus = {0.0, 0.05, 0.2};
+  Observations obs;
+  std::vector<double> d, s;
+  auto add_profile = [&](int points, double tau) {
+    ProfileObservation po;
+    po.begin = static_cast<uint32_t>(d.size());
+    std::shuffle(quantile.begin(), quantile.end(), rng);
+    for (int i = 0; i < points; ++i) {
+      s.push_back(slope(rng));
+      d.push_back(std::hypot(0.1 * s.back(), tau) * quantile[i % n]);
+    }
+    po.end = static_cast<uint32_t>(d.size());
+    po.profile = static_cast<int>(obs.profiles.size());
+    obs.profiles.push_back(po);
+  };
+  for (double tau : taus) add_profile(n, tau);
+  add_profile(60, 0.2);
+  d.push_back(std::nan(""));  // a point of the last profile without a root
+  s.push_back(0.5);
+  obs.profiles.back().end += 1;
+  obs.v.assign(d.size(), 0.0);
+  const double fallback = 0.123;
+  for (int threads : {1, 2}) {
+    const std::vector<double> floors = ProfileResidualFloors(obs, d, s, 0.1, fallback, 1, threads);
+    ASSERT_EQ(floors.size(), 4u);
+    for (size_t j = 0; j < taus.size(); ++j) {
+      // The median of 2,001 exact quantiles, shuffled against the slopes: within 3 % of the
+      // noise's scale (0.05 mm) and tau_j together (the test above: 2 % at 20,001 points).
+      EXPECT_NEAR(floors[j], taus[j], 0.03 * std::hypot(0.05, taus[j])) << j;
+    }
+    EXPECT_EQ(floors[3], fallback);
+  }
+  const std::vector<double> strided = ProfileResidualFloors(obs, d, s, 0.1, fallback, 2, 2);
+  EXPECT_NEAR(strided[0], 0.0, 0.0015);
+  EXPECT_EQ(strided[1], fallback);
+  EXPECT_NEAR(strided[2], 0.2, 0.03 * std::hypot(0.05, 0.2));
+  EXPECT_EQ(strided[3], fallback);
+  PointLoss loss = PointLoss::Huber(0.5, 0.3, 0.9, 0.0);  // k sigma_v 0.3 px, k tau 0.9 mm
+  loss.profile_floor_mm = std::make_shared<const std::vector<double>>(std::vector<double>{0.4});
+  EXPECT_NEAR(loss.ForProfile(0).AtSlope(1.0).scale, 0.5, 1e-15);  // sqrt(0.09 + 0.16)
+  EXPECT_NEAR(loss.ForProfile(1).AtSlope(0.0).scale, 0.9, 1e-15);  // beyond: floor_mm
+  EXPECT_FALSE(loss.ForProfile(0).profile_floor_mm);
+}
+
 // With a Huber loss the block's residuals are r(e_i) and the Jacobian is dr/de * de/dp,
 // point by point (not a loss on the block's norm): checked against the squared block and by
 // GradientChecker.
