@@ -8,7 +8,9 @@ Prints per case the largest |error|/std over the free parameters of each fit (ag
 truth), the largest |Huber - gate| in units of the gated std, Huber's std over the gate's
 (range), the share of points beyond Huber's c, and whether both converged. At the end: how
 many of all error/std values lie beyond 3, and their RMS, per loss.
-Usage: scripts/outlier-check.py [profiles]   (default 40: ~5 min on 2 cores)
+Usage: scripts/outlier-check.py [profiles] [first-seed last-seed]
+  (default 40 profiles, detection-only seeds 1-2 and paper seeds 1-3: ~5 min on 2 cores;
+  with seeds, both presets over first-seed..last-seed: ~25 s per seed)
 """
 import json
 import math
@@ -20,7 +22,11 @@ root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 lpcal = os.path.join(root, os.environ.get("BUILD_DIR", "build"), "tools", "lpcal")
 profiles = sys.argv[1] if len(sys.argv) > 1 else "40"
 out = os.path.join(root, "out", "outlier-check", "p" + profiles)
-cases = [("detection-only", s) for s in (1, 2)] + [("paper", s) for s in (1, 2, 3)]
+if len(sys.argv) > 3:
+    seeds = range(int(sys.argv[2]), int(sys.argv[3]) + 1)
+    cases = [(p, s) for p in ("detection-only", "paper") for s in seeds]
+else:
+    cases = [("detection-only", s) for s in (1, 2)] + [("paper", s) for s in (1, 2, 3)]
 shares = ["0", "0.01", "0.05", "0.1"]
 
 

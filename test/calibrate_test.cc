@@ -144,6 +144,46 @@ TEST(CalibrateTest, DetectionFormHasNoErrorsInVariablesBias) {
   EXPECT_EQ(h.stages.back().residual, ResidualForm::kHeight);
 }
 
+// The final stage's Huber floor per profile (solver/point_loss.h) follows the robot's error
+// where it is: detection-only scans (no robot error: every profile's residuals the detection
+// noise's, tau_j ~ 0) with one scan's recorded poses moved by a rigid error, 0.3 mm along
+// the flange's z and 0.02 deg, that the hand-eye and plate shared by the 15 scans cannot
+// take up. That scan's profiles get floors far above every other profile's.
+TEST(CalibrateTest, HuberFloorPerProfileFollowsTheRobotsError) {
+  SimulationOptions so = SmallSimulation("detection-only", 20);
+  so.seed = 3;
+  SimulationOutput sim = Simulate(so);
+  const int moved = 7;
+  const double error[6] = {0.0, 0.0, 0.3, 0.02, 0.0, 0.0};  // mm, deg (xyz_fixed)
+  const Rigid3<double> flange_from_moved = RigidFromPose(error);
+  for (Rigid3<double>& pose : sim.scans.scans[moved].base_from_flange) {
+    pose = Compose(pose, flange_from_moved);
+  }
+  CalibrationOptions o = ConfigForSimulation(so, sim.scans).options;
+  o.lm.dev_every_iteration = false;
+  const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
+  ASSERT_TRUE(r.converged) << (r.warnings.empty() ? "" : r.warnings[0]);
+  const StageRecord& last = r.stages.back();
+  ASSERT_EQ(last.loss, LossType::kHuber);
+  ASSERT_TRUE(last.loss_profile_floor_mm);
+  const Observations obs = BuildObservations(sim.scans, o.clip, o.reduction);
+  ASSERT_EQ(last.loss_profile_floor_mm->size(), obs.profiles.size());
+  double least_moved = 1e300, most_other = 0.0;
+  for (size_t j = 0; j < obs.profiles.size(); ++j) {
+    const double f = (*last.loss_profile_floor_mm)[j];
+    if (obs.profiles[j].scan == moved) {
+      least_moved = std::min(least_moved, f);
+    } else {
+      most_other = std::max(most_other, f);
+    }
+  }
+  // Measured: the moved scan's k tau_j at least 0.88 mm (3 x about 0.29 mm: the 0.3 mm the fit
+  // could not spread over the other scans), the others' at most 0.13 mm, one tau over all
+  // points 0.081 mm; a factor 3 keeps the test clear of both.
+  EXPECT_GT(least_moved, 3.0 * most_other);
+  EXPECT_GT(least_moved, 3.0 * last.loss_floor_mm);
+}
+
 // The compressed residual blocks (solver/compressed_cost.h) hand Ceres the normal equations,
 // cost and gradient of the full blocks, so LM takes the same steps: the same iterations per
 // stage and the same estimate. Against the full problem (compress_jacobian false, Ceres' own

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -576,7 +577,18 @@ TEST(ResultIoTest, RecordReadsBackWhatWasWritten) {
   hold.null = true;
   hold.components = {{kTheta, 0.73}, {kRZSZ, -0.66}};
   r.gauge = {hold};
-  const ResultRecord back = ParseResultRecord(ResultToJson(r, options, Provenance{}), "mem.json");
+  StageRecord wide, last;  // the final stage's floors per profile summarized (formats.md)
+  last.loss = LossType::kHuber;
+  last.loss_profile_floor_mm =
+      std::make_shared<const std::vector<double>>(std::vector<double>{0.3, 0.1, 0.5, 0.2, 0.4});
+  r.stages = {wide, last};
+  const nlohmann::ordered_json written = ResultToJson(r, options, Provenance{});
+  EXPECT_TRUE(written["solver"]["stages"][0]["loss_floor_profiles_mm"].is_null());
+  const nlohmann::ordered_json& floors = written["solver"]["stages"][1]["loss_floor_profiles_mm"];
+  EXPECT_EQ(floors["min"], 0.1);
+  EXPECT_EQ(floors["median"], 0.3);
+  EXPECT_EQ(floors["max"], 0.5);
+  const ResultRecord back = ParseResultRecord(written, "mem.json");
   EXPECT_TRUE(back.converged);
   EXPECT_EQ(back.warnings, r.warnings);
   EXPECT_EQ(back.configuration.values[kF], 8.25);
