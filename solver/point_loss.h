@@ -177,9 +177,9 @@ constexpr size_t kResidualFloorPoints = 100000;
 
 // tau of the header's per-point scale: the tau >= 0 at which the residuals e_i, divided by
 // sigma_i = sqrt(sigma_v^2 s_i^2 + tau^2), have the median |.| of a unit Gaussian (0.6745),
-// exactly (a bracket by bisection, then the root at the median point: a continuous function
-// of the residuals), over every k-th point (at most 1e5 of them); 0 when the detection noise
-// alone already explains them. Points without a finite slope are left out.
+// exactly (the median of each point's own root: a continuous function of the residuals),
+// over every k-th point (at most 1e5 of them); 0 when the detection noise alone already
+// explains them. Points without a finite slope are left out.
 double ResidualFloor(const std::vector<double>& e, const std::vector<double>& slopes,
                      double sigma_v);
 
