@@ -42,8 +42,8 @@ namespace lpcal {
 // (detection_px = k sigma_v, floor_mm = k tau; profile_floor_mm[j] = k tau_j when each profile
 // has its own, ProfileResidualFloors). tau_j per profile, not one tau for all: a 6-axis arm's
 // error differs from pose to pose (its residual floor 0.035-0.19 mm over the 15 scans of one
-// simulated cell, docs/uncertainty.md), and with one tau Huber pulled 2-6 % of the points of
-// the cells with the larger errors (those where the arm's error was largest, the robot's
+// simulated cell, docs/uncertainty.md), and with one tau Huber pulled up to 7 % of the points
+// of the cells with the larger errors (those where the arm's error was largest, the robot's
 // residuals taken for outliers) and p1's std came out 1.4x too large over 120 cells; with
 // tau_j 0.84 (docs/uncertainty.md, "Over 120 cells"). A gross outlier stays beyond its c_i
 // (the median of a profile's ~650 points does not follow a minority of them). |s_i| = |de/dv|
