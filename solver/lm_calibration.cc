@@ -321,14 +321,8 @@ PointLoss PerPointHuber(const Observations& obs, const CalibrationOptions& optio
   PointLoss loss =
       PointLoss::Huber(c, detection_px, std::max(floor_mm, 0.0), options.gate.max_dz_mm);
   // Each profile's own tau_j (point_loss.h), from the points the stage holds.
-  CHECK_EQ(roots.size(), obs.NumPoints());
-  std::vector<double> d(obs.NumPoints(), std::nan(""));
-  for (size_t i = 0; i < d.size(); ++i) {
-    if (std::isfinite(roots[i]) && std::isfinite(slopes[i]))
-      d[i] = slopes[i] * (obs.v[i] - roots[i]);
-  }
   std::vector<double> floors =
-      ProfileResidualFloors(obs, d, slopes, noise.sigma_v, tau, profile_stride, threads);
+      ProfileResidualFloors(obs, slopes, roots, noise.sigma_v, tau, profile_stride, threads);
   for (double& f : floors) f *= k;
   loss.profile_floor_mm = std::make_shared<const std::vector<double>>(std::move(floors));
   return loss;

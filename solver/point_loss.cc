@@ -37,12 +37,13 @@ double ResidualFloor(const std::vector<double>& all_e, const std::vector<double>
   return std::sqrt(tau2[mid]);
 }
 
-std::vector<double> ProfileResidualFloors(const Observations& obs, const std::vector<double>& d,
-                                          const std::vector<double>& slopes, double sigma_v,
+std::vector<double> ProfileResidualFloors(const Observations& obs,
+                                          const std::vector<double>& slopes,
+                                          const std::vector<double>& roots, double sigma_v,
                                           double fallback, int profile_stride, int threads) {
   CHECK_GE(profile_stride, 1);
-  CHECK_EQ(d.size(), obs.NumPoints());
   CHECK_EQ(slopes.size(), obs.NumPoints());
+  CHECK_EQ(roots.size(), obs.NumPoints());
   std::vector<double> floors(obs.profiles.size(), fallback);
   ParallelFor(obs.profiles.size(), threads, [&](size_t begin, size_t end) {
     std::vector<double> e, s;
@@ -52,8 +53,8 @@ std::vector<double> ProfileResidualFloors(const Observations& obs, const std::ve
       e.clear();
       s.clear();
       for (uint32_t i = po.begin; i < po.end; ++i) {
-        if (!std::isfinite(d[i]) || !std::isfinite(slopes[i])) continue;
-        e.push_back(d[i]);
+        if (!std::isfinite(roots[i]) || !std::isfinite(slopes[i])) continue;
+        e.push_back(slopes[i] * (obs.v[i] - roots[i]));
         s.push_back(slopes[i]);
       }
       if (e.size() >= kMinProfileFloorPoints) floors[j] = ResidualFloor(e, s, sigma_v);

@@ -188,11 +188,13 @@ double ResidualFloor(const std::vector<double>& e, const std::vector<double>& sl
 constexpr size_t kMinProfileFloorPoints = 100;
 
 // tau_j of each profile j of obs.profiles (the header): ResidualFloor over the profile's own
-// points, d (one residual per point of obs, NaN: none) and their slopes; `fallback` for a
-// profile with fewer than kMinProfileFloorPoints such points, or not among every
-// profile_stride-th. Deterministic for any thread count.
-std::vector<double> ProfileResidualFloors(const Observations& obs, const std::vector<double>& d,
-                                          const std::vector<double>& slopes, double sigma_v,
+// points' detection residuals d_i = s_i (v_i - v^_i) (solver/profile_cost.h; `slopes` s_i and
+// `roots` v^_i, one per point of obs, NaN: none); `fallback` for a profile with fewer than
+// kMinProfileFloorPoints such points, or not among every profile_stride-th. Deterministic
+// for any thread count.
+std::vector<double> ProfileResidualFloors(const Observations& obs,
+                                          const std::vector<double>& slopes,
+                                          const std::vector<double>& roots, double sigma_v,
                                           double fallback, int profile_stride, int threads);
 
 }  // namespace lpcal

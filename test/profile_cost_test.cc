@@ -155,6 +155,22 @@ TEST(PointLossTest, HandComputed) {
   EXPECT_EQ(d, 1.0);
 }
 
+// The n Gaussian quantiles at (j + 0.5) / n, by bisection on erfc: a sample with no sampling
+// noise.
+std::vector<double> GaussianQuantiles(int n) {
+  std::vector<double> quantile(n);
+  for (int j = 0; j < n; ++j) {
+    const double p = (j + 0.5) / n;
+    double lo = -10.0, hi = 10.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+    }
+    quantile[j] = 0.5 * (lo + hi);
+  }
+  return quantile;
+}
+
 // Huber's per-point scale (solver/point_loss.h): c_i = sqrt((k sigma_v s_i)^2 + (k tau)^2) by
 // hand, and tau recovered from residuals built to have it: e_i = sigma_i z_i with z_i the
 // Gaussian quantiles at (j + 0.5) / n (no sampling noise), s_i spread over 0.3-0.8 mm/px as
@@ -173,16 +189,7 @@ TEST(PointLossTest, PerPointHuberScale) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> slope(0.3, 0.8);
   const int n = 20001;
-  std::vector<double> quantile(n);
-  for (int j = 0; j < n; ++j) {  // Gaussian quantiles by bisection on erfc
-    const double p = (j + 0.5) / n;
-    double lo = -10.0, hi = 10.0;
-    for (int it = 0; it < 100; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-    }
-    quantile[j] = 0.5 * (lo + hi);
-  }
+  std::vector<double> quantile = GaussianQuantiles(n);
   std::shuffle(quantile.begin(), quantile.end(), rng);
   for (double tau : {0.0, 0.02, 0.1}) {
     std::vector<double> e(n), s(n);
@@ -240,40 +247,34 @@ TEST(PointLossTest, EachProfileItsOwnFloor) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> slope(0.3, 0.8);
   const int n = 2001;
-  std::vector<double> quantile(n);
-  for (int j = 0; j < n; ++j) {  // Gaussian quantiles by bisection on erfc
-    const double p = (j + 0.5) / n;
-    double lo = -10.0, hi = 10.0;
-    for (int it = 0; it < 100; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-    }
-    quantile[j] = 0.5 * (lo + hi);
-  }
+  std::vector<double> quantile = GaussianQuantiles(n);
   const std::vector<double> taus = {0.0, 0.05, 0.2};
+  // Each point's detection residual d = s (v - v^) with the root v^ = 0 and v = d / s.
   Observations obs;
-  std::vector<double> d, s;
+  std::vector<double> s, roots;
   auto add_profile = [&](int points, double tau) {
     ProfileObservation po;
-    po.begin = static_cast<uint32_t>(d.size());
+    po.begin = static_cast<uint32_t>(obs.v.size());
     std::shuffle(quantile.begin(), quantile.end(), rng);
     for (int i = 0; i < points; ++i) {
       s.push_back(slope(rng));
-      d.push_back(std::hypot(0.1 * s.back(), tau) * quantile[i % n]);
+      obs.v.push_back(std::hypot(0.1 * s.back(), tau) * quantile[i % n] / s.back());
+      roots.push_back(0.0);
     }
-    po.end = static_cast<uint32_t>(d.size());
+    po.end = static_cast<uint32_t>(obs.v.size());
     po.profile = static_cast<int>(obs.profiles.size());
     obs.profiles.push_back(po);
   };
   for (double tau : taus) add_profile(n, tau);
   add_profile(60, 0.2);
-  d.push_back(std::nan(""));  // a point of the last profile without a root
+  obs.v.push_back(0.0);  // a point of the last profile without a root
   s.push_back(0.5);
+  roots.push_back(std::nan(""));
   obs.profiles.back().end += 1;
-  obs.v.assign(d.size(), 0.0);
   const double fallback = 0.123;
   for (int threads : {1, 2}) {
-    const std::vector<double> floors = ProfileResidualFloors(obs, d, s, 0.1, fallback, 1, threads);
+    const std::vector<double> floors =
+        ProfileResidualFloors(obs, s, roots, 0.1, fallback, 1, threads);
     ASSERT_EQ(floors.size(), 4u);
     for (size_t j = 0; j < taus.size(); ++j) {
       // The median of 2,001 exact quantiles, shuffled against the slopes: within 3 % of the
@@ -282,8 +283,8 @@ TEST(PointLossTest, EachProfileItsOwnFloor) {
     }
     EXPECT_EQ(floors[3], fallback);
   }
-  const std::vector<double> strided = ProfileResidualFloors(obs, d, s, 0.1, fallback, 2, 2);
-  EXPECT_NEAR(strided[0], 0.0, 0.0015);
+  const std::vector<double> strided = ProfileResidualFloors(obs, s, roots, 0.1, fallback, 2, 2);
+  EXPECT_NEAR(strided[0], 0.0, 0.03 * std::hypot(0.05, 0.0));  // the tolerance above
   EXPECT_EQ(strided[1], fallback);
   EXPECT_NEAR(strided[2], 0.2, 0.03 * std::hypot(0.05, 0.2));
   EXPECT_EQ(strided[3], fallback);
