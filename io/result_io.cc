@@ -248,6 +248,8 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                       {"termination", s.termination},
                       {"message", s.message},
                       {"evaluations", s.evaluations},
+                      {"closing_step_std", NumberOrNull(s.closing_step_std)},
+                      {"closing_step_expected_after_std", NumberOrNull(s.closing_predicted_std)},
                       {"dev_mm", NumberOrNull(s.dev_mm)}});
   }
   ojson shift_searches = ojson::array();  // solver/pitch_shift.h
@@ -300,6 +302,10 @@ ojson ResultToJson(const CalibrationResult& r, const CalibrationOptions& options
                  {"iterations", r.iterations},
                  {"evaluations", r.evaluations},
                  {"jacobian_evaluations", r.jacobian_evaluations},
+                 {"final_step",
+                  {{"std", NumberOrNull(r.final_step_std)},
+                   {"max_share_of_std", NumberOrNull(r.final_step_max_share)},
+                   {"redone", r.closing_step_redone}}},
                  {"stages", stages},
                  {"shift_searches", shift_searches},
                  {"attempts", attempts},

@@ -201,6 +201,7 @@ void AddUncertainty(const ScanSet& scans, const Observations& obs,
   }
   result->covariance =
       CovarianceFromInformation(sums, free, options.weight, options.uncertainty, options.stated_u);
+  RemainingStep(sums, result->covariance, &result->final_step_std, &result->final_step_max_share);
   for (const std::string& w : result->covariance.warnings) result->warnings.push_back(w);
   // Many points beyond Huber's c: gross outliers, each pulling with c (solver/covariance.h).
   const CovarianceEstimate& c = result->covariance;
@@ -285,45 +286,74 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
 
   const MethodContext context{on_iteration, cancel, [t0] { return SecondsSince(t0); }, dev0};
   const MethodFn method = options.method == SolverMethod::kPowell ? &RunPowell : &RunLm;
-  MethodOutcome outcome = method(obs, options, context);
-  result.seconds_solve = SecondsSince(t0) - result.seconds_setup;
-  result.values = outcome.values;
-  result.cancelled = outcome.cancelled;
-  result.stages = std::move(outcome.stages);
-  result.shift_searches = std::move(outcome.shift_searches);
-  result.attempts = std::move(outcome.attempts);
-  // The gauge held by the solve (solver/gauge.h): those parameters were not optimized; the
-  // exactly null ones leave the covariance too, the practically null ones stay in it (their
-  // large std is the uncertainty along the direction held).
-  result.gauge = std::move(outcome.gauge);
-  for (const GaugeHold& h : result.gauge) result.optimized[h.param] = false;
-  WarnStructuralNullDirections(result.optimized, &result.warnings);
-  if (outcome.auto_start) {
-    result.auto_start = std::move(outcome.auto_start);
-    result.auto_start_fallback = true;
-  }
-  result.plate_quarter_turns = outcome.plate_quarter_turns;
-  result.plate_exact_twins = outcome.plate_exact_twins;
-  result.plate_twin_distance_deg = outcome.plate_twin_distance_deg;
-  result.history = std::move(outcome.history);
-  for (std::string& w : outcome.warnings) result.warnings.push_back(std::move(w));
-  result.iterations = outcome.iterations;
-  result.evaluations = outcome.evaluations;
-  result.jacobian_evaluations = outcome.jacobian_evaluations;
+  const std::vector<std::string> warnings_before = result.warnings;
+  // The solve and the uncertainty at its solution; run again (below) if the final stage's
+  // closing step landed farther from the optimum than it expected.
+  auto solve = [&](const CalibrationOptions& options) {
+    MethodOutcome outcome = method(obs, options, context);
+    result.seconds_solve = SecondsSince(t0) - result.seconds_setup;
+    result.values = outcome.values;
+    result.cancelled = outcome.cancelled;
+    result.stages = std::move(outcome.stages);
+    result.shift_searches = std::move(outcome.shift_searches);
+    result.attempts = std::move(outcome.attempts);
+    // The gauge held by the solve (solver/gauge.h): those parameters were not optimized; the
+    // exactly null ones leave the covariance too, the practically null ones stay in it (their
+    // large std is the uncertainty along the direction held).
+    result.gauge = std::move(outcome.gauge);
+    for (const GaugeHold& h : result.gauge) result.optimized[h.param] = false;
+    WarnStructuralNullDirections(result.optimized, &result.warnings);
+    if (outcome.auto_start) {
+      result.auto_start = std::move(outcome.auto_start);
+      result.auto_start_fallback = true;
+    }
+    result.plate_quarter_turns = outcome.plate_quarter_turns;
+    result.plate_exact_twins = outcome.plate_exact_twins;
+    result.plate_twin_distance_deg = outcome.plate_twin_distance_deg;
+    result.history = std::move(outcome.history);
+    for (std::string& w : outcome.warnings) result.warnings.push_back(std::move(w));
+    result.iterations = outcome.iterations;
+    result.evaluations = outcome.evaluations;
+    result.jacobian_evaluations = outcome.jacobian_evaluations;
 
-  const DevSummary dev = outcome.dev ? *outcome.dev : ExactDev(obs, result.values, options);
-  result.dev_mm = dev.dev_mm;
-  result.gate_mm = dev.gate_mm;
-  result.final_dev = dev;
-  result.points_accepted = dev.accepted;
-  result.points_rejected = dev.rejected;
-  const bool dev_ok = JudgeDev(dev, options, &result.warnings);
-  result.converged = outcome.usable && outcome.converged && dev_ok && !result.cancelled;
-  if (options.uncertainty.enabled && outcome.usable && !result.cancelled &&
-      std::isfinite(dev.gate_mm)) {
-    const Clock::time_point tu = Clock::now();
-    AddUncertainty(scans, obs, options, outcome.final_rows, &result);
-    result.seconds_uncertainty = SecondsSince(tu);
+    const DevSummary dev = outcome.dev ? *outcome.dev : ExactDev(obs, result.values, options);
+    result.dev_mm = dev.dev_mm;
+    result.gate_mm = dev.gate_mm;
+    result.final_dev = dev;
+    result.points_accepted = dev.accepted;
+    result.points_rejected = dev.rejected;
+    const bool dev_ok = JudgeDev(dev, options, &result.warnings);
+    result.converged = outcome.usable && outcome.converged && dev_ok && !result.cancelled;
+    if (options.uncertainty.enabled && outcome.usable && !result.cancelled &&
+        std::isfinite(dev.gate_mm)) {
+      const Clock::time_point tu = Clock::now();
+      AddUncertainty(scans, obs, options, outcome.final_rows, &result);
+      result.seconds_uncertainty = SecondsSince(tu);
+    }
+  };
+  solve(options);
+  const double tol = options.lm.final_step_tolerance_std;
+  const bool closed =
+      !result.stages.empty() && std::isfinite(result.stages.back().closing_step_std);
+  if (closed && !result.cancelled && result.covariance.computed &&
+      !(result.final_step_std <= tol)) {
+    // The closing step's check (solver/closing_step.h): from where it landed, the final stage
+    // to Ceres' function tolerance.
+    CalibrationOptions again = options;
+    again.values = result.values;
+    again.lm.final_step_tolerance_std = 0.0;
+    std::ostringstream w;
+    w.precision(3);
+    w << "the final stage's closing Gauss-Newton step left " << result.final_step_std
+      << " noise-only std (expected " << result.stages.back().closing_predicted_std
+      << ", tolerance " << tol << "): solved again from it to the function tolerance";
+    result.warnings = warnings_before;
+    result.covariance = CovarianceEstimate();
+    result.final_step_std = result.final_step_max_share = std::nan("");
+    result.optimized = options.optimize;
+    solve(again);
+    result.closing_step_redone = true;
+    result.warnings.push_back(w.str());
   }
   for (const GaugeHold& h : result.gauge) {
     result.warnings.push_back(DescribeGaugeHold(h, options.lm.gauge_threshold));

@@ -128,6 +128,14 @@ struct LmOptions {
   // Relative cost change that ends the final stage. 1e-9 of the cost is, at 4 M points and the
   // paper's noise, a parameter step of ~0.03 standard deviations: converged for any use.
   double function_tolerance = 1e-9;
+  // The final stage stops earlier, with a closing Gauss-Newton step, once the step left after
+  // it is expected within this many of the parameters' noise-only std (Mahalanobis length;
+  // solver/closing_step.h), and the result carries the step left at the solution. 0: off
+  // (Ceres' function tolerance alone). Needs compress_jacobian.
+  double final_step_tolerance_std = 0.1;
+  // The final stage's loss and form first on the wide stages' subset of profiles (the plan's
+  // approach stage, solver/lm_calibration.h), where the data exceed max_stage_points.
+  bool final_stage_approach = true;
   double parameter_tolerance = 1e-10;
   double gradient_tolerance = 1e-14;
   double early_stage_function_tolerance = 1e-6;

@@ -4,6 +4,7 @@
 #ifndef LPCAL_SOLVER_CALIBRATION_RESULT_H_
 #define LPCAL_SOLVER_CALIBRATION_RESULT_H_
 
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -54,6 +55,10 @@ struct StageRecord {
   int iterations = 0;
   std::string termination;
   std::string message;  // Ceres' (or the Powell search's) reason for ending the stage
+  // The final stage's closing Gauss-Newton step (solver/closing_step.h): the step left before
+  // it and the error expected after it, in noise-only std; NaN: none taken.
+  double closing_step_std = std::nan("");
+  double closing_predicted_std = std::nan("");
   // The exact DEV after the stage: over every point for the last two stages of the plan (the
   // final stage's gate comes from the one before it), over the stage's own profiles
   // (profile_stride) before them.
@@ -133,6 +138,15 @@ struct CalibrationResult {
   // At the solution (options.uncertainty): the parameters' covariance and what the data
   // cannot tell apart. Not computed when the fit was refused or interrupted.
   CovarianceEstimate covariance;
+  // The Newton step left at the solution, from the uncertainty's sums there
+  // (solver/closing_step.h, RemainingStep): its length in noise-only std and its largest
+  // share of a parameter's reported std; NaN: not computed.
+  double final_step_std = std::nan("");
+  double final_step_max_share = std::nan("");
+  // The closing step left more than solver.final_step_tolerance_std: the final stage was run
+  // again to Ceres' function tolerance from where it landed (the figures above are then the
+  // second run's).
+  bool closing_step_redone = false;
   Identifiability identifiability;
   GumBudget gum;
   double seconds_setup = 0.0;

@@ -159,7 +159,45 @@ bool CompressedCost::Evaluate(double const* const* parameters, double* residuals
       }
     }
   }
+  if (slot_ != nullptr) WriteSlot(parameters, residuals, jacobians);
   return true;
+}
+
+std::vector<int> CompressedCost::ActiveParams() const {
+  constexpr int kOffsets[3] = {kIntrinsicOffset, kHandEyeOffset, kPlateOffset};
+  std::vector<int> params;
+  for (size_t b = 0; b < active_.size() && b < 3; ++b) {
+    for (int c : active_[b]) params.push_back(kOffsets[b] + c);
+  }
+  return params;
+}
+
+void CompressedCost::WriteSlot(double const* const* parameters, const double* residuals,
+                               double** jacobians) const {
+  const std::vector<int32_t>& sizes = parameter_block_sizes();
+  const int rows = factored_ + 1;
+  const int k = m_ + 1;
+  // A = [J~_m | r~] (rows x k), the columns in the blocks' order; then A^T A.
+  Eigen::MatrixXd a(rows, k);
+  int col = 0;
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    for (int c : active_[b]) {
+      for (int i = 0; i < rows; ++i) {
+        a(i, col) =
+            jacobians[b] != nullptr ? jacobians[b][static_cast<size_t>(i) * sizes[b] + c] : 0.0;
+      }
+      ++col;
+    }
+  }
+  for (int i = 0; i < rows; ++i) a(i, m_) = residuals[i];
+  slot_->gram.resize(static_cast<size_t>(k) * k);
+  Eigen::Map<Eigen::MatrixXd>(slot_->gram.data(), k, k).noalias() = a.transpose() * a;
+  constexpr int kOffsets[3] = {kIntrinsicOffset, kHandEyeOffset, kPlateOffset};
+  for (size_t b = 0; b < sizes.size() && b < 3; ++b) {
+    for (int c = 0; c < sizes[b]; ++c) slot_->at[kOffsets[b] + c] = parameters[b][c];
+  }
+  slot_->points = inner_->num_residuals();
+  slot_->set = true;
 }
 
 }  // namespace lpcal

@@ -45,6 +45,10 @@
 // returns r~ = (|r|, 0, ..., 0): the same cost, no factorization. Ceres' per-residual output
 // (Problem::Evaluate's residual vector) is therefore not the points' residuals: callers that
 // need those evaluate the inner cost (solver/deviation.h, solver/covariance.h do).
+//
+// With a slot (set_slot), every evaluation with Jacobians also writes the Gram matrix of the
+// block Ceres receives, [J~_m | r~]^T [J~_m | r~] over the active columns in block order, and
+// the parameters it was taken at: the final stage's stop in std (solver/closing_step.h).
 #ifndef LPCAL_SOLVER_COMPRESSED_COST_H_
 #define LPCAL_SOLVER_COMPRESSED_COST_H_
 
@@ -53,6 +57,7 @@
 #include <memory>
 #include <vector>
 
+#include "solver/closing_step.h"
 #include "solver/profile_cost.h"
 
 namespace lpcal {
@@ -70,8 +75,16 @@ class CompressedCost : public ceres::CostFunction {
   int active_columns() const { return m_; }
   // The columns factored (num_residuals() - 1): m, or m_intr + 6 in the twist form.
   int factored_columns() const { return factored_; }
+  // The active columns as kNumParams indices, in the blocks' order (intrinsics, hand-eye,
+  // plate: the CalibrationProblem's layout).
+  std::vector<int> ActiveParams() const;
+  // Where each Jacobian evaluation leaves its Gram matrix (nullptr: nowhere); not owned.
+  void set_slot(BlockGram* slot) { slot_ = slot; }
 
  private:
+  void WriteSlot(double const* const* parameters, const double* residuals,
+                 double** jacobians) const;
+
   std::unique_ptr<ceres::CostFunction> inner_;
   const ProfileCost* profile_ = nullptr;  // inner_ as a ProfileCost (else nullptr)
   bool twist_ = false;                    // the twist form (the header)
@@ -79,6 +92,7 @@ class CompressedCost : public ceres::CostFunction {
   // Per block, its active columns (indices into the block).
   std::vector<std::vector<int>> active_;
   int m_ = 0;
+  BlockGram* slot_ = nullptr;
 };
 
 }  // namespace lpcal

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -60,12 +61,19 @@ void EvaluateProfile(const Observations& obs, const ProfileObservation& po,
   const int n = static_cast<int>(po.end - po.begin);
   const bool detection = form == ResidualForm::kDetection;
   out->scales.resize(n);
+  // The final stage's own scales (FinalStageRows), else the slopes at `parameters`.
+  const bool stage_scales = detection && rows != nullptr && !rows->scales.empty();
+  if (stage_scales) {
+    std::copy(rows->scales.begin() + po.begin, rows->scales.begin() + po.end, out->scales.begin());
+  }
   const std::unique_ptr<ProfileCost> cost(ProfileCost::Of(
       obs, po, plate, surface, PointLoss::Squared(), detection ? out->scales.data() : nullptr));
   if (detection && rows != nullptr && !rows->empty()) {
     cost->WarmStart(rows->roots.data() + po.begin);
   }
-  if (detection || with_slopes) cost->DetectionScales(parameters, out->scales.data());
+  if (!stage_scales && (detection || with_slopes)) {
+    cost->DetectionScales(parameters, out->scales.data());
+  }
   out->r.resize(n);
   out->j0.resize(n, kNumIntrinsics);
   out->twist.resize(n, ProfileCost::kTwistSize);
@@ -102,6 +110,7 @@ struct ScanSums {
   ScanInformation info;
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(P, P);  // R^T R = H (QR of the scan's J)
   Eigen::MatrixXd O = Eigen::MatrixXd::Zero(P, P);  // sum over pulled points psi^2 a a^T
+  Eigen::VectorXd Jpsi = Eigen::VectorXd::Zero(P);  // sum over pulled points psi a
   Eigen::MatrixXd Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);  // sum a dr/dg
   size_t pulled = 0;
   std::string unreachable;  // the arm model could not reach a profile's pose (its message)
@@ -249,6 +258,7 @@ void AccumulateScan(const Observations& obs, const std::vector<size_t>& profiles
       if (!inside) {  // Huber beyond c: a constant pull psi = c sign(e), no slope (psi' = 0)
         const Eigen::Matrix<double, P, 1> a = pe.Row(i);
         out->O.noalias() += c * c * a * a.transpose();
+        out->Jpsi += (r[i] < 0.0 ? -c : c) * a;
         ++out->pulled;
         continue;
       }
@@ -336,6 +346,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
                                       const FinalStageRows* rows, const ParamFlags* wanted) {
   CHECK(loss.kind != PointLoss::Kind::kCauchy) << "no final-stage covariance under Cauchy";
   CHECK(rows == nullptr || rows->empty() || rows->roots.size() == obs.NumPoints());
+  CHECK(rows == nullptr || rows->scales.empty() || rows->scales.size() == obs.NumPoints());
   const std::array<bool, kNumPlateTolerances> tolerances = {options.u_plate_pitch_mm > 0.0,
                                                             options.u_plate_depth_mm > 0.0,
                                                             options.u_plate_flatness_mm > 0.0};
@@ -366,6 +377,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
   sums.R = Eigen::MatrixXd::Zero(P, P);
   sums.O = Eigen::MatrixXd::Zero(P, P);
   sums.Jr = Eigen::VectorXd::Zero(P);
+  sums.Jpsi = Eigen::VectorXd::Zero(P);
   if (tolerances[0] || tolerances[1] || tolerances[2])
     sums.Hg = Eigen::MatrixXd::Zero(P, kNumPlateTolerances);
   // The arm's cell errors are shared by every scan: their sum D = sum_j C_j A_j over all.
@@ -391,6 +403,7 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
     sums.points += s.points;
     sums.Jr += s.Jr;
     sums.O += scan.O;
+    sums.Jpsi += scan.Jpsi;
     if (sums.Hg.size() > 0) sums.Hg += scan.Hg;
     sums.pulled += scan.pulled;
     sums.scans.push_back(std::move(scan.info));
@@ -639,6 +652,40 @@ Eigen::MatrixXd CovarianceEstimate::Correlation() const {
     }
   }
   return R;
+}
+
+bool RemainingStep(const InformationSums& sums, const CovarianceEstimate& estimate, double* lambda,
+                   double* max_share) {
+  *lambda = *max_share = std::nan("");
+  const size_t p = estimate.params.size();
+  if (!estimate.computed || p == 0 || !(estimate.s2_mm2 > 0.0) || sums.Jr.size() != P ||
+      sums.H.rows() != P) {
+    return false;
+  }
+  Eigen::VectorXd g(p);
+  Eigen::MatrixXd H(p, p);
+  for (size_t a = 0; a < p; ++a) {
+    const int k = estimate.params[a];
+    g[a] = sums.Jr[k] + (sums.Jpsi.size() == P ? sums.Jpsi[k] : 0.0);
+    for (size_t b = 0; b < p; ++b) H(a, b) = sums.H(k, estimate.params[b]);
+  }
+  // H in unit columns (its scales span orders of magnitude: mm, deg, px), then Cholesky.
+  const Eigen::VectorXd d = H.diagonal().cwiseMax(0.0).cwiseSqrt();
+  if (!(d.minCoeff() > 0.0)) return false;
+  const Eigen::VectorXd inv = d.cwiseInverse();
+  const Eigen::LLT<Eigen::MatrixXd> llt(inv.asDiagonal() * H * inv.asDiagonal());
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd delta = -(inv.asDiagonal() * llt.solve(inv.asDiagonal() * g));
+  double share = 0.0;
+  for (size_t a = 0; a < p; ++a) {
+    const double sd = estimate.StdAt(estimate.Chosen(), a);
+    if (!(sd > 0.0)) return false;
+    share = std::max(share, std::abs(delta[a]) / sd);
+  }
+  // delta^T H delta = -g^T delta, over s^2: the length in C_ind = s^2 H^-1's metric.
+  *lambda = std::sqrt(std::max(0.0, -g.dot(delta)) / estimate.s2_mm2);
+  *max_share = share;
+  return std::isfinite(*lambda) && std::isfinite(share);
 }
 
 }  // namespace lpcal

@@ -163,9 +163,12 @@ struct InformationSums {
   double trace_robot = 0;  // tr(U J_eta^T J_eta)
   double sum_sq = 0;       // sum r_i^2 (mm^2)
   Eigen::VectorXd Jr;      // J^T r (kNumParams; the gradient of sum_sq / 2)
-  size_t points = 0;       // N
-  Eigen::MatrixXd O;       // c^2 sum over the points Huber pulls J^T J (kNumParams^2; empty: none)
-  size_t pulled = 0;       // their number
+  // sum over the points Huber pulls c sign(r) J^T (kNumParams; empty: none): with Jr the
+  // gradient of the fit's cost, sum psi(r_i) J_i (RemainingStep)
+  Eigen::VectorXd Jpsi;
+  size_t points = 0;  // N
+  Eigen::MatrixXd O;  // c^2 sum over the points Huber pulls J^T J (kNumParams^2; empty: none)
+  size_t pulled = 0;  // their number
   // J^T dr/dg over the accepted points (kNumParams x kNumPlateTolerances; the header), the
   // columns of the tolerances not stated zero; empty: none stated.
   Eigen::MatrixXd Hg;
@@ -225,8 +228,16 @@ struct CovarianceEstimate {
 // solution, are the same to Newton's tolerance. In float: a start needs no more (3e-5 px at
 // v ~ 500 px, below the 1e-4 px tolerance: still one step), 17 MB at full density instead of
 // 34. Empty: not available (the height form, Powell, plan, verify).
+// `scales`: the s_i the final stage held fixed (taken at its start, solver/profile_cost.h),
+// per point (NaN: none, the point in the height form). The covariance's residuals are then
+// the stage's own, r_i = s_i (v_i - v^_i) with dr/dv = s_i, so that its sums describe the
+// estimate the stage solved for (and the fit's gradient there, RemainingStep, is the stage's:
+// with the slopes taken again at the solution the two estimating equations differ, measured
+// 2.5 noise-only std apart on the paper preset at full density, 0.01 of its reported std).
+// Empty: the slopes at the solution (DetectionScales).
 struct FinalStageRows {
   std::vector<float> roots;
+  std::vector<double> scales;
   bool empty() const { return roots.empty(); }
 };
 
@@ -253,6 +264,13 @@ InformationSums AccumulateInformation(const Observations& obs, const ParamVector
 Eigen::MatrixXd SquareRootInformation(const Observations& obs, const ParamVector& values,
                                       const PlateGeometry& plate, const PlateSurface& surface,
                                       ResidualForm form, int profile_stride, int threads);
+
+// The Newton step left at `estimate`'s values (solver/closing_step.h): delta = -H^+ g over
+// the free parameters, g = Jr + Jpsi the fit's gradient, H^+ = C_ind / s^2; *lambda its length
+// in C_ind's metric (noise-only std), *max_share the largest |delta_k| / std_k over the
+// reported std. False (both NaN) if the estimate was not computed or a std is undetermined.
+bool RemainingStep(const InformationSums& sums, const CovarianceEstimate& estimate, double* lambda,
+                   double* max_share);
 
 // The linear algebra of the header on given sums (tested on closed-form linear models);
 // `stated_u`: the fixed parameters' stated uncertainties (0: exact); the plate's from

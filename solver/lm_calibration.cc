@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "solver/compressed_cost.h"
 #include "solver/covariance.h"
@@ -42,14 +43,20 @@ class ProgressCallback : public ceres::IterationCallback {
  public:
   ProgressCallback(CalibrationProblem* problem, const CalibrationOptions& options, int stage,
                    int stages, const LmStage& plan, const MethodContext& context,
-                   MethodOutcome* outcome)
+                   MethodOutcome* outcome, const GramSlots* slots = nullptr)
       : problem_(problem),
         options_(options),
         stage_(stage),
         stages_(stages),
         plan_(plan),
         context_(context),
-        outcome_(outcome) {}
+        outcome_(outcome),
+        slots_(slots) {}
+
+  // The closing step decided (solver/closing_step.h): over slots->columns; empty: none.
+  const Eigen::VectorXd& closing_step() const { return closing_step_; }
+  double closing_lambda() const { return closing_lambda_; }
+  double closing_predicted() const { return closing_predicted_; }
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     IterationRecord r;
@@ -75,6 +82,21 @@ class ProgressCallback : public ceres::IterationCallback {
       outcome_->cancelled = true;
       return ceres::SOLVER_ABORT;
     }
+    // The stop in std (solver/closing_step.h): after an accepted step (or the first
+    // evaluation) the slots hold the Jacobian at the current point; a rejected step leaves
+    // the point and its decrement as they were.
+    if (slots_ != nullptr && summary.step_is_successful) {
+      const NewtonDecrement d = DecrementFromSlots(*slots_, problem_->values());
+      double predicted = 0.0;
+      if (d.valid && TakeClosingStep(d.lambda, previous_lambda_,
+                                     options_.lm.final_step_tolerance_std, &predicted)) {
+        closing_step_ = d.step;
+        closing_lambda_ = d.lambda;
+        closing_predicted_ = predicted;
+        return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      }
+      previous_lambda_ = d.valid ? d.lambda : 0.0;
+    }
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -86,6 +108,11 @@ class ProgressCallback : public ceres::IterationCallback {
   const LmStage& plan_;
   const MethodContext& context_;
   MethodOutcome* outcome_;
+  const GramSlots* slots_;
+  double previous_lambda_ = 0.0;
+  Eigen::VectorXd closing_step_;
+  double closing_lambda_ = std::nan("");
+  double closing_predicted_ = std::nan("");
 };
 
 }  // namespace
@@ -140,12 +167,10 @@ std::vector<float> CalibrationProblem::RootsKept() const {
   return roots;
 }
 
-std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& surface,
-                                                          const PointLoss& loss, int profile_stride,
-                                                          bool extrinsics_only, ResidualForm form,
-                                                          bool hold_hand_eye_rotation,
-                                                          std::vector<double> slopes,
-                                                          std::vector<double> roots) {
+std::unique_ptr<ceres::Problem> CalibrationProblem::Build(
+    const PlateSurface& surface, const PointLoss& loss, int profile_stride, bool extrinsics_only,
+    ResidualForm form, bool hold_hand_eye_rotation, std::vector<double> slopes,
+    std::vector<double> roots, GramSlots* slots) {
   CHECK_GE(profile_stride, 1);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
@@ -175,6 +200,12 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
   const std::vector<std::vector<int>> held =
       HeldColumns(options_.optimize, extrinsics_only, hold_hand_eye_rotation);
   profile_costs_.assign(obs_.profiles.size(), nullptr);
+  if (slots != nullptr) {  // sized once: the blocks keep pointers into it
+    *slots = GramSlots();
+    if (options_.lm.compress_jacobian) {
+      slots->blocks.resize((obs_.profiles.size() + profile_stride - 1) / profile_stride);
+    }
+  }
   for (size_t k = 0; k < obs_.profiles.size(); k += profile_stride) {
     const ProfileObservation& p = obs_.profiles[k];
     ProfileCost* profile = ProfileCost::Of(obs_, p, options_.plate, surface, loss.ForProfile(k),
@@ -182,7 +213,14 @@ std::unique_ptr<ceres::Problem> CalibrationProblem::Build(const PlateSurface& su
     profile_costs_[k] = profile;
     if (detection && !kept.empty()) profile->KeepRoots(at, kept.data() + p.begin);
     ceres::CostFunction* cost = profile;
-    if (options_.lm.compress_jacobian) cost = new CompressedCost(cost, held);
+    if (options_.lm.compress_jacobian) {
+      CompressedCost* compressed = new CompressedCost(cost, held);
+      if (slots != nullptr) {
+        if (slots->columns.empty()) slots->columns = compressed->ActiveParams();
+        compressed->set_slot(&slots->blocks[k / profile_stride]);
+      }
+      cost = compressed;
+    }
     costs[k].reset(cost);
   }
   for (std::unique_ptr<ceres::CostFunction>& cost : costs) {
@@ -257,10 +295,28 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
   last.is_final = true;
   last.form = lm.final_stage_residual;
   last.function_tolerance = lm.function_tolerance;
+  // The approach stage (the header): where the cap leaves the stage at most a quarter of
+  // the final stage's points (else an approach iteration costs half a final one), Huber's
+  // automatic per-point scale and the detection form.
+  const size_t approach_stride = std::max<size_t>(1, std::min(at_least, most));
+  if (lm.final_stage_approach && approach_stride >= 4 && last.profile_stride == 1 &&
+      !lm.final_stage_gated && lm.final_stage_loss == LossType::kHuber &&
+      lm.huber_scale_mm <= 0.0 && last.form == ResidualForm::kDetection && !obs.sensor_xz &&
+      plan.size() > 1) {
+    LmStage approach = last;
+    approach.is_final = false;
+    approach.approach = true;
+    approach.profile_stride = static_cast<int>(approach_stride);
+    approach.function_tolerance = lm.early_stage_function_tolerance;
+    plan.insert(plan.end() - 1, approach);
+  }
   return plan;
 }
 
 namespace {
+
+// Ceres' first trust-region radius for a stage that starts near its optimum (SolveStage).
+constexpr double kNearStartTrustRegion = 1e6;
 
 // The least points the final stage's Huber measures sigma_v from (PerPointHuber).
 constexpr size_t kLossNoisePoints = 1000000;
@@ -352,7 +408,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
       return RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads,
                                         ls.profile_stride));  // the stage's own points
     };
-    if (!ls.is_final) {
+    if (!ls.is_final && !ls.approach) {
       loss = ConfiguredLoss(options.lm, robust_sigma);
     } else if (options.lm.final_stage_loss == LossType::kHuber &&
                options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
@@ -363,15 +419,19 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     } else {
       loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
     }
-    stage.loss = ls.is_final ? options.lm.final_stage_loss : options.lm.loss;
+    stage.loss = ls.is_final || ls.approach ? options.lm.final_stage_loss : options.lm.loss;
     stage.loss_scale_mm = loss.scale;
     stage.loss_detection_px = loss.detection_px;
     stage.loss_floor_mm = loss.floor_mm;
     stage.loss_profile_floor_mm = loss.profile_floor_mm;
   }
-  std::unique_ptr<ceres::Problem> problem =
-      cp->Build(ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form,
-                ls.hold_hand_eye_rotation, std::move(slopes), std::move(roots));
+  // The final stage's stop in std (solver/closing_step.h), on the compressed blocks.
+  const bool closing =
+      ls.is_final && options.lm.compress_jacobian && options.lm.final_step_tolerance_std > 0.0;
+  GramSlots slots;
+  std::unique_ptr<ceres::Problem> problem = cp->Build(
+      ls.surface, loss, ls.profile_stride, ls.extrinsics_only, ls.form, ls.hold_hand_eye_rotation,
+      std::move(slopes), std::move(roots), closing ? &slots : nullptr);
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
@@ -385,22 +445,50 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.update_state_every_iteration = true;
-  ProgressCallback callback(cp, options, index, stages, ls, context, outcome);
+  ProgressCallback callback(cp, options, index, stages, ls, context, outcome,
+                            closing ? &slots : nullptr);
   so.callbacks.push_back(&callback);
 
+  // The final stage (and its approach) starts near its optimum, where the Gauss-Newton
+  // model holds (the actual over the predicted decrease 1.03-1.07): Ceres' default first
+  // radius (1e4) damps that first step, measured on the paper preset at full density a step
+  // ratio of 0.08 against 0.045 undamped (docs/benchmarks.md).
+  if (ls.is_final || ls.approach) so.initial_trust_region_radius = kNearStartTrustRegion;
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem.get(), &summary);
+  const bool closed = summary.termination_type == ceres::USER_SUCCESS &&
+                      callback.closing_step().size() == static_cast<int>(slots.columns.size()) &&
+                      !slots.columns.empty();
   // The roots of the final stage's last evaluation, the starts of the covariance's Newton at
   // its solution (solver/covariance.h, FinalStageRows).
   if (ls.is_final && ls.form == ResidualForm::kDetection && !obs.sensor_xz &&
       ls.profile_stride == 1) {
     outcome->final_rows.roots = cp->RootsKept();
+    problem.reset();  // its costs point into the scales
+    outcome->final_rows.scales = cp->TakeScales();
   } else if (ls.is_final) {
     outcome->final_rows = FinalStageRows();
   }
   stage.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   stage.termination = ceres::TerminationTypeToString(summary.termination_type);
   stage.message = summary.message;
+  if (closed) {  // the closing Gauss-Newton step, after the roots' capture (their warm start)
+    ParamVector v = cp->values();
+    for (size_t t = 0; t < slots.columns.size(); ++t) {
+      v[slots.columns[t]] += callback.closing_step()[static_cast<int>(t)];
+    }
+    cp->set_values(v);
+    stage.closing_step_std = callback.closing_lambda();
+    stage.closing_predicted_std = callback.closing_predicted();
+    std::ostringstream m;
+    m.precision(3);
+    m << "closing Gauss-Newton step taken: " << stage.closing_step_std
+      << " noise-only std left before it, about " << stage.closing_predicted_std
+      << " expected after it (solver.final_step_tolerance_std "
+      << options.lm.final_step_tolerance_std << ")";
+    stage.message = m.str();
+    stage.termination = "CONVERGENCE";
+  }
   outcome->iterations += stage.iterations;
   stage.evaluations = summary.num_residual_evaluations;
   outcome->evaluations += std::max(0, summary.num_residual_evaluations);
@@ -413,7 +501,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     outcome->warnings.push_back("stage " + std::to_string(index) + " failed: " + summary.message);
   }
   if (ls.is_final) {
-    outcome->converged = summary.termination_type == ceres::CONVERGENCE;
+    outcome->converged = summary.termination_type == ceres::CONVERGENCE || closed;
     if (summary.termination_type == ceres::NO_CONVERGENCE) {
       outcome->warnings.push_back(
           "Levenberg-Marquardt did not converge within " +
@@ -487,7 +575,10 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
     dev = ExactDev(obs, cp.values(), options, dev_exact ? 1 : ls.profile_stride);
     stage.dev_mm = dev.dev_mm;
     outcome.stages.push_back(stage);
-    if (!shift_search || ls.extrinsics_only || !outcome.usable || outcome.cancelled) continue;
+    if (!shift_search || ls.extrinsics_only || ls.approach || !outcome.usable ||
+        outcome.cancelled) {
+      continue;  // (the approach stage: the stage before it searched)
+    }
     // The plate a whole pitch (or more) over: move it and run the stage again.
     PitchShiftResult shift = SearchPitchShifts(obs, cp.values(), options.plate, po, threads);
     ShiftSearchRecord record = RecordOf(shift, static_cast<int>(s));

@@ -13,7 +13,12 @@
 //            every stage_profile_stride[k]-th profile, Huber loss (or none);
 //   final    the last blend stage: every profile, the configured residual form
 //            (final_stage_residual), Huber's loss (final_stage_loss) or, with
-//            final_stage_gated, the squares that the paper's gate (eq. 17) accepts at its start.
+//            final_stage_gated, the squares that the paper's gate (eq. 17) accepts at its start;
+//   approach (final_stage_approach; Huber's automatic scale, the detection form and more than
+//            max_stage_points points) the final stage's surface, form and loss on the
+//            subset of profiles the wide stages' cap allows, just before it: the final stage
+//            then starts within the subset's own spread of its optimum (~sqrt(stride) of its
+//            std), and its closing step (solver/closing_step.h) comes an iteration sooner.
 // Before the first stage that frees the intrinsics, a free parameter on a (nearly) null
 // direction is held at its start value for the rest of the plan (solver/gauge.h).
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
@@ -36,6 +41,7 @@
 #include "model/parameters.h"
 #include "model/plate.h"
 #include "solver/calibration_options.h"
+#include "solver/closing_step.h"
 #include "solver/method.h"
 #include "solver/observations.h"
 #include "solver/point_loss.h"
@@ -61,13 +67,14 @@ class CalibrationProblem {
   // The detection form's scales (solver/profile_cost.h) are taken at the current values
   // (`slopes`, when the caller has them from Slopes() with the same stride; else computed
   // here, with their roots) and kept here: the problem must not outlive this object or the
-  // next Build().
+  // next Build(). `slots` (compressed blocks only; else left empty): each block's Gram
+  // matrix at its Jacobian evaluations (solver/closing_step.h), one slot per block in order.
   std::unique_ptr<ceres::Problem> Build(const PlateSurface& surface, const PointLoss& loss,
                                         int profile_stride = 1, bool extrinsics_only = false,
                                         ResidualForm form = ResidualForm::kHeight,
                                         bool hold_hand_eye_rotation = false,
                                         std::vector<double> slopes = {},
-                                        std::vector<double> roots = {});
+                                        std::vector<double> roots = {}, GramSlots* slots = nullptr);
 
   // s_i = de/dv of every point of every `profile_stride`-th profile at the current values
   // (the detection form's scales, ProfileCost::DetectionScales; NaN where no root or in the
@@ -81,6 +88,9 @@ class CalibrationProblem {
   // obs_ (NaN where none, or in the profiles it skipped): the roots of its last evaluation.
   // (In float: FinalStageRows, solver/covariance.h.)
   std::vector<float> RootsKept() const;
+  // The detection form's s_i of the last Build() (per point of obs_, NaN where none), moved
+  // out: only once its problem is gone.
+  std::vector<double> TakeScales() { return std::move(scales_); }
 
   ParamVector values() const { return values_; }
   void set_values(const ParamVector& v) { values_ = v; }
@@ -105,6 +115,9 @@ struct LmStage {
   bool extrinsics_only = false;
   bool hold_hand_eye_rotation = false;  // the first coarse stage (the header's list)
   bool is_final = false;
+  // The final stage's loss and residual form on every profile_stride-th profile, just before
+  // it (the plan's "approach" stage, calibration_options.h final_stage_approach).
+  bool approach = false;
   ResidualForm form = ResidualForm::kHeight;
   double function_tolerance = 0.0;
 };

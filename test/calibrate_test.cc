@@ -48,22 +48,34 @@ std::vector<int> Strides(const std::vector<LmStage>& plan) {
 
 // The stages' strides by hand (solver/calibration_options.h): the configured 16 (blur), 16,
 // 4, 1 (blend), lowered to at most min(profiles / (4 x 24), N / min_stage_points) and, before
-// the final stage, raised to at least ceil(N / max_stage_points).
+// the final stage, raised to at least ceil(N / max_stage_points); the approach stage
+// (solver/lm_calibration.h) at that stride where it is 4 or more.
 TEST(PlanLmStagesTest, StridesFollowTheFloorsAndTheCap) {
   const CalibrationOptions options;
   // Full density: 6,390 profiles x 659 = 4,211,010 points; the cap 300,000 asks for 15 at
-  // least (4,211,010 / 15 = 280,734), the floors allow 66.
-  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(6390, 659), options)),
+  // least (4,211,010 / 15 = 280,734), the floors allow 66: the approach at 15.
+  const std::vector<LmStage> full = PlanLmStages(CountedObservations(6390, 659), options);
+  EXPECT_EQ(Strides(full), (std::vector<int>{16, 16, 15, 15, 1}));
+  ASSERT_EQ(full.size(), 5u);
+  EXPECT_TRUE(full[3].approach);
+  EXPECT_FALSE(full[3].is_final);
+  EXPECT_EQ(full[3].form, ResidualForm::kDetection);
+  EXPECT_EQ(full[3].surface.blend_mm, full[4].surface.blend_mm);
+  EXPECT_TRUE(full[4].is_final);
+  CalibrationOptions no_approach = options;
+  no_approach.lm.final_stage_approach = false;
+  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(6390, 659), no_approach)),
             (std::vector<int>{16, 16, 15, 1}));
   // 53 profiles per scan (795, 523,905 points): the floor 795 / 96 = 8 lowers the 16s; the
-  // cap asks for 2 and leaves the 4.
+  // cap asks for 2 and leaves the 4 (no approach: 2 < 4).
   EXPECT_EQ(Strides(PlanLmStages(CountedObservations(795, 659), options)),
             (std::vector<int>{8, 8, 4, 1}));
   // A cap the floors do not allow: raised only as far as they let it (8), never the final.
   CalibrationOptions capped = options;
   capped.lm.max_stage_points = 1000;
+  // (The approach at 8: the cap's stride raised as far as the floors let it.)
   EXPECT_EQ(Strides(PlanLmStages(CountedObservations(795, 659), capped)),
-            (std::vector<int>{8, 8, 8, 1}));
+            (std::vector<int>{8, 8, 8, 8, 1}));
 }
 
 struct SimRun {
@@ -198,6 +210,8 @@ TEST(CalibrateTest, CompressedBlocksTakeTheFullProblemsSteps) {
   const SimulationOutput sim = Simulate(so);
   CalibrationOptions o = ConfigForSimulation(so, sim.scans).options;
   o.lm.dev_every_iteration = false;
+  // Ceres' own stop in both (the closing step needs the compressed blocks' sums).
+  o.lm.final_step_tolerance_std = 0.0;
   CalibrationOptions full = o;
   full.lm.compress_jacobian = false;
   const CalibrationResult c = lpcal::Calibrate(sim.scans, o);
@@ -212,6 +226,42 @@ TEST(CalibrateTest, CompressedBlocksTakeTheFullProblemsSteps) {
     const double sd = f.covariance.Std(p);
     EXPECT_LT(std::abs(c.values[p] - f.values[p]), 1e-3 * sd) << ParamName(p);
     EXPECT_NEAR(c.covariance.Std(p), sd, 1e-6 * sd) << ParamName(p);
+  }
+}
+
+// The final stage's closing Gauss-Newton step (solver/closing_step.h) against Ceres' own stop
+// on the same data. The closing run stops early (its stage records the step), the step left
+// at its solution, measured by the uncertainty's pass (RemainingStep, from sums that do not
+// come from the closing step's), is within the tolerance, and every parameter lies within
+// the two runs' steps left (plus 1e-3) of its noise-only std of the fully converged one:
+// Cauchy-Schwarz bounds each parameter by the Mahalanobis length. At Ceres' function
+// tolerance (1e-9 of the cost, ~2e5 points here) the step left is a few hundredths of that
+// std at most (the last step's relative cost change times N, square-rooted: 0.014 for the
+// last step, less for what it leaves): 0.02.
+TEST(CalibrateTest, ClosingStepLandsWhereFullConvergenceDoes) {
+  SimulationOptions so = SmallSimulation("paper", 20);
+  so.seed = 6;
+  const SimulationOutput sim = Simulate(so);
+  CalibrationOptions o = ConfigForSimulation(so, sim.scans).options;
+  o.lm.dev_every_iteration = false;
+  CalibrationOptions full = o;
+  full.lm.final_step_tolerance_std = 0.0;
+  const CalibrationResult c = lpcal::Calibrate(sim.scans, o);
+  const CalibrationResult f = lpcal::Calibrate(sim.scans, full);
+  ASSERT_TRUE(c.converged) << (c.warnings.empty() ? "" : c.warnings[0]);
+  ASSERT_TRUE(f.converged) << (f.warnings.empty() ? "" : f.warnings[0]);
+  ASSERT_FALSE(c.stages.empty());
+  EXPECT_TRUE(std::isfinite(c.stages.back().closing_step_std));
+  EXPECT_FALSE(std::isfinite(f.stages.back().closing_step_std));
+  EXPECT_LE(c.stages.back().iterations, f.stages.back().iterations);
+  EXPECT_FALSE(c.closing_step_redone);
+  EXPECT_LE(c.final_step_std, o.lm.final_step_tolerance_std);
+  EXPECT_LE(f.final_step_std, 0.02);
+  const double bound = c.final_step_std + f.final_step_std + 1e-3;
+  for (size_t a = 0; a < f.covariance.params.size(); ++a) {
+    const int p = f.covariance.params[a];
+    const double sd = f.covariance.StdAt(f.covariance.independent, a);
+    EXPECT_LT(std::abs(c.values[p] - f.values[p]), bound * sd) << ParamName(p);
   }
 }
 

@@ -177,5 +177,66 @@ TEST(CompressedCost, TwistFormReproducesTheFullProfileBlock) {
   }
 }
 
+// The slot a Jacobian evaluation leaves (solver/closing_step.h): the Gram matrix of the block
+// Ceres receives, over ActiveParams() and r, against the full block's J^T J, J^T r and |r|^2
+// computed directly (tolerances as in the test above), with the parameters and the points;
+// an evaluation without Jacobians leaves no slot.
+TEST(CompressedCost, SlotHoldsTheFullBlocksGramMatrix) {
+  const SimulationOptions so = SmallSimulation("detection-only", 5);
+  const SimulationOutput sim = Simulate(so);
+  const Observations obs = BuildObservations(sim.scans, {}, {});
+  ParamVector x = so.truth;
+  x[kXSZ] += 0.2;
+  x[kRZBR] += 0.01;
+  const double* params[3] = {x.data(), x.data() + kHandEyeOffset, x.data() + kPlateOffset};
+  const CalibrationOptions defaults;
+  std::vector<int> held_intr;
+  for (int c = 0; c < kNumIntrinsics; ++c) {
+    if (!defaults.optimize[kIntrinsicOffset + c]) held_intr.push_back(c);
+  }
+  const ProfileObservation& po = obs.profiles[7];
+  const int n = static_cast<int>(po.end - po.begin);
+  const std::unique_ptr<ProfileCost> full(
+      ProfileCost::Of(obs, po, PlateGeometry(), PlateSurface(0.3), PointLoss::Huber(0.1)));
+  CompressedCost cost(
+      ProfileCost::Of(obs, po, PlateGeometry(), PlateSurface(0.3), PointLoss::Huber(0.1)),
+      {held_intr, {}, {}});
+  BlockGram slot;
+  cost.set_slot(&slot);
+  const int rows = cost.num_residuals();
+  std::vector<double> rc(rows), c0(rows * kNumIntrinsics), c1(rows * 6), c2(rows * 6);
+  ASSERT_TRUE(cost.Evaluate(params, rc.data(), nullptr));
+  EXPECT_FALSE(slot.set);
+  double* jc[3] = {c0.data(), c1.data(), c2.data()};
+  ASSERT_TRUE(cost.Evaluate(params, rc.data(), jc));
+  ASSERT_TRUE(slot.set);
+  EXPECT_EQ(slot.points, n);
+  for (int k = 0; k < kNumParams; ++k) EXPECT_EQ(slot.at[k], x[k]) << ParamName(k);
+  const std::vector<int> cols = cost.ActiveParams();
+  const int m = static_cast<int>(cols.size());
+  ASSERT_EQ(m, 6 + 12);
+  ASSERT_EQ(slot.gram.size(), static_cast<size_t>((m + 1) * (m + 1)));
+  std::vector<double> r(n), j0(n * kNumIntrinsics), j1(n * 6), j2(n * 6);
+  double* jf[3] = {j0.data(), j1.data(), j2.data()};
+  ASSERT_TRUE(full->Evaluate(params, r.data(), jf));
+  Eigen::MatrixXd A(n, m + 1);  // [J over the active columns | r], directly
+  for (int i = 0; i < n; ++i) {
+    for (int a = 0; a < m; ++a) {
+      const int k = cols[a];
+      A(i, a) = k < kHandEyeOffset ? j0[i * kNumIntrinsics + k]
+                : k < kPlateOffset ? j1[i * 6 + k - kHandEyeOffset]
+                                   : j2[i * 6 + k - kPlateOffset];
+    }
+    A(i, m) = r[i];
+  }
+  const Eigen::MatrixXd G = A.transpose() * A;
+  const Eigen::Map<const Eigen::MatrixXd> Gs(slot.gram.data(), m + 1, m + 1);
+  for (int a = 0; a <= m; ++a) {
+    for (int b = 0; b <= m; ++b) {
+      EXPECT_LE(std::abs(Gs(a, b) - G(a, b)), 1e-11 * std::sqrt(G(a, a) * G(b, b)) + 1e-300)
+          << a << ", " << b;
+    }
+  }
+}
 }  // namespace
 }  // namespace lpcal

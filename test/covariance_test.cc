@@ -362,10 +362,21 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
   at.values = r.values;
   CalibrationProblem cp(obs, at);
   const PlateSurface surface(o.lm.blend_schedule_mm.back());
-  // The final stage's problem: the detection form, its scales at the solution (as the
-  // covariance takes them).
+  // The final stage's problem at the solution: the detection form, its scales taken there,
+  // handed to both (the calibration's own covariance takes the final stage's, from its start:
+  // FinalStageRows; here both sides take the same ones).
+  std::vector<double> scales = cp.Slopes(surface);
+  FinalStageRows rows;
+  rows.scales = scales;
+  const InformationSums sums =
+      AccumulateInformation(obs, r.values, o.plate, surface, PointLoss::Gated(r.gate_mm),
+                            ResidualForm::kDetection, o.uncertainty, 0, &rows);
+  const CovarianceEstimate c =
+      CovarianceFromInformation(sums, r.optimized, o.weight, o.uncertainty);
+  ASSERT_TRUE(c.computed);
   std::unique_ptr<ceres::Problem> problem =
-      cp.Build(surface, PointLoss::Gated(r.gate_mm), 1, false, ResidualForm::kDetection);
+      cp.Build(surface, PointLoss::Gated(r.gate_mm), 1, false, ResidualForm::kDetection, false,
+               std::move(scales));
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;  // every direction below min_reciprocal_condition_number dropped
@@ -383,7 +394,6 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
       full.block(offsets[a], offsets[b], sizes[a], sizes[b]) = m;
     }
   }
-  const CovarianceEstimate& c = r.covariance;
   for (size_t a = 0; a < c.params.size(); ++a) {
     for (size_t b = 0; b < c.params.size(); ++b) {
       const double ceres_value = c.s2_mm2 * full(c.params[a], c.params[b]);
