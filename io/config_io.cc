@@ -264,7 +264,6 @@ void ParseSections(const Reader& r, const ojson& j, CalibrationOptions* o) {
     s.ReadInteger("max_iterations_per_stage", &lm.max_iterations_per_stage);
     s.ReadNumber("function_tolerance", &lm.function_tolerance);
     s.ReadNumber("final_step_tolerance_std", &lm.final_step_tolerance_std);
-    s.ReadBool("final_stage_approach", &lm.final_stage_approach);
     s.ReadNumber("parameter_tolerance", &lm.parameter_tolerance);
     s.ReadNumber("gradient_tolerance", &lm.gradient_tolerance);
     s.ReadNumber("early_stage_function_tolerance", &lm.early_stage_function_tolerance);
@@ -482,7 +481,6 @@ ojson ConfigToJson(const CalibrationOptions& o) {
                  {"max_iterations_per_stage", o.lm.max_iterations_per_stage},
                  {"function_tolerance", o.lm.function_tolerance},
                  {"final_step_tolerance_std", o.lm.final_step_tolerance_std},
-                 {"final_stage_approach", o.lm.final_stage_approach},
                  {"parameter_tolerance", o.lm.parameter_tolerance},
                  {"gradient_tolerance", o.lm.gradient_tolerance},
                  {"early_stage_function_tolerance", o.lm.early_stage_function_tolerance},

@@ -3,7 +3,9 @@
 
 For each preset and seed (lpcal simulate --preset P --seed S [--profiles N]), calibrate twice
 from the simulation's configuration: with the default (the closing step, tolerance 0.1
-noise-only std) and with "final_step_tolerance_std": 0 (Ceres' function tolerance alone).
+noise-only std) and as the reference, converged as far as Ceres goes: "final_step_tolerance_std":
+0 and "function_tolerance": 1e-13 (the default 1e-9 stops, with Ceres' last candidate
+discarded, about where the closing step lands: a few hundredths of a std from the optimum).
 Prints per case: the final stage's iterations both ways, the step left before the closing
 step and the error it expected after it, the step left at the solution as measured by the
 uncertainty's pass (noise-only std, Mahalanobis), whether the final stage was solved again,
@@ -50,6 +52,7 @@ for preset in ("detection-only", "paper"):
         with open(d + "/config.json") as f:
             config = json.load(f)
         config.setdefault("solver", {})["final_step_tolerance_std"] = 0.0
+        config["solver"]["function_tolerance"] = 1e-13
         with open(d + "/config-full.json", "w") as f:
             json.dump(config, f, indent=1)
         a = calibrate(d, "config.json", "closing.json")

@@ -133,9 +133,6 @@ struct LmOptions {
   // solver/closing_step.h), and the result carries the step left at the solution. 0: off
   // (Ceres' function tolerance alone). Needs compress_jacobian.
   double final_step_tolerance_std = 0.1;
-  // The final stage's loss and form first on the wide stages' subset of profiles (the plan's
-  // approach stage, solver/lm_calibration.h), where the data exceed max_stage_points.
-  bool final_stage_approach = true;
   double parameter_tolerance = 1e-10;
   double gradient_tolerance = 1e-14;
   double early_stage_function_tolerance = 1e-6;

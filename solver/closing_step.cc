@@ -39,8 +39,9 @@ bool TakeClosingStep(double lambda, double previous_lambda, double tol, double* 
   *predicted = std::numeric_limits<double>::infinity();
   if (!(tol > 0.0) || !std::isfinite(lambda)) return false;
   if (previous_lambda > 0.0) *predicted = std::min(1.0, lambda / previous_lambda) * lambda;
-  if (lambda <= 0.5 * tol) *predicted = std::min(*predicted, lambda);
-  return *predicted <= 0.5 * tol;
+  // Within tol already: the closing step leaves less than it had (Gauss-Newton contracts).
+  if (lambda <= tol) *predicted = std::min(*predicted, lambda);
+  return *predicted <= 0.5 * tol || lambda <= tol;
 }
 
 }  // namespace lpcal

@@ -29,8 +29,9 @@
 // only) to 0.07 (the paper preset's robot), docs/benchmarks.md. After iteration k the step
 // left, taken without a further cost evaluation, leaves about rho lambda_k, rho estimated as
 // lambda_k / lambda_(k-1). The stage stops and takes that closing step when
-//   lambda_k <= tol / 2   or   (lambda_k / lambda_(k-1)) lambda_k <= tol / 2
-// (tol: solver.final_step_tolerance_std; the factor 2 a margin for the estimate of rho), which
+//   lambda_k <= tol   or   (lambda_k / lambda_(k-1)) lambda_k <= tol / 2
+// (tol: solver.final_step_tolerance_std; within tol the point is converged already and the
+// step leaves less; the factor 2 a margin for the estimate of rho), which
 // saves the last one or two iterations (a cost and a Jacobian evaluation each) that only
 // confirm the optimum. The step is checked where it lands: the uncertainty's pass at the
 // solution has g and H there (solver/covariance.h, with Huber's pulled points' constant pull
@@ -49,9 +50,9 @@ namespace lpcal {
 // One compressed block's share, written by its Jacobian evaluation.
 struct BlockGram {
   bool set = false;
-  int points = 0;                // the block's residuals (the profile's points)
-  double at[kNumParams] = {};    // the parameters it was evaluated at (intrinsics, hand-eye, plate)
-  std::vector<double> gram;      // (m + 1) x (m + 1), symmetric
+  int points = 0;              // the block's residuals (the profile's points)
+  double at[kNumParams] = {};  // the parameters it was evaluated at (intrinsics, hand-eye, plate)
+  std::vector<double> gram;    // (m + 1) x (m + 1), symmetric
 };
 
 // The slots of one problem's blocks; `columns`: the m active columns in the blocks' order
@@ -62,10 +63,10 @@ struct GramSlots {
 };
 
 struct NewtonDecrement {
-  bool valid = false;     // every block's slot at `values`, H positive definite
-  double lambda = 0.0;    // the step left, in noise-only std (the header)
-  double s2 = 0.0;        // |r~|^2 / (N - m)
-  Eigen::VectorXd step;   // delta over `columns`
+  bool valid = false;    // every block's slot at `values`, H positive definite
+  double lambda = 0.0;   // the step left, in noise-only std (the header)
+  double s2 = 0.0;       // |r~|^2 / (N - m)
+  Eigen::VectorXd step;  // delta over `columns`
 };
 
 // The Newton decrement at `values` from the slots (invalid if a slot is unset or was written

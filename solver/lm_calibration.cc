@@ -295,21 +295,6 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
   last.is_final = true;
   last.form = lm.final_stage_residual;
   last.function_tolerance = lm.function_tolerance;
-  // The approach stage (the header): where the cap leaves the stage at most a quarter of
-  // the final stage's points (else an approach iteration costs half a final one), Huber's
-  // automatic per-point scale and the detection form.
-  const size_t approach_stride = std::max<size_t>(1, std::min(at_least, most));
-  if (lm.final_stage_approach && approach_stride >= 4 && last.profile_stride == 1 &&
-      !lm.final_stage_gated && lm.final_stage_loss == LossType::kHuber &&
-      lm.huber_scale_mm <= 0.0 && last.form == ResidualForm::kDetection && !obs.sensor_xz &&
-      plan.size() > 1) {
-    LmStage approach = last;
-    approach.is_final = false;
-    approach.approach = true;
-    approach.profile_stride = static_cast<int>(approach_stride);
-    approach.function_tolerance = lm.early_stage_function_tolerance;
-    plan.insert(plan.end() - 1, approach);
-  }
   return plan;
 }
 
@@ -408,7 +393,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
       return RobustSigma(PlateResiduals(obs, cp->values(), options.plate, ls.surface, threads,
                                         ls.profile_stride));  // the stage's own points
     };
-    if (!ls.is_final && !ls.approach) {
+    if (!ls.is_final) {
       loss = ConfiguredLoss(options.lm, robust_sigma);
     } else if (options.lm.final_stage_loss == LossType::kHuber &&
                options.lm.huber_scale_mm <= 0.0 && ls.form == ResidualForm::kDetection &&
@@ -419,7 +404,7 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
     } else {
       loss = FinalStageLoss(options.lm, robust_sigma, options.gate.max_dz_mm);
     }
-    stage.loss = ls.is_final || ls.approach ? options.lm.final_stage_loss : options.lm.loss;
+    stage.loss = ls.is_final ? options.lm.final_stage_loss : options.lm.loss;
     stage.loss_scale_mm = loss.scale;
     stage.loss_detection_px = loss.detection_px;
     stage.loss_floor_mm = loss.floor_mm;
@@ -449,11 +434,11 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
                             closing ? &slots : nullptr);
   so.callbacks.push_back(&callback);
 
-  // The final stage (and its approach) starts near its optimum, where the Gauss-Newton
-  // model holds (the actual over the predicted decrease 1.03-1.07): Ceres' default first
-  // radius (1e4) damps that first step, measured on the paper preset at full density a step
-  // ratio of 0.08 against 0.045 undamped (docs/benchmarks.md).
-  if (ls.is_final || ls.approach) so.initial_trust_region_radius = kNearStartTrustRegion;
+  // The final stage starts near its optimum, where the Gauss-Newton model holds (the actual
+  // over the predicted decrease 1.03-1.07): Ceres' default first radius (1e4) damps that
+  // first step, measured on the paper preset at full density a step ratio of 0.08 against
+  // 0.045 undamped (docs/benchmarks.md).
+  if (ls.is_final) so.initial_trust_region_radius = kNearStartTrustRegion;
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem.get(), &summary);
   const bool closed = summary.termination_type == ceres::USER_SUCCESS &&
@@ -575,10 +560,7 @@ MethodOutcome RunPlan(const Observations& obs, const CalibrationOptions& options
     dev = ExactDev(obs, cp.values(), options, dev_exact ? 1 : ls.profile_stride);
     stage.dev_mm = dev.dev_mm;
     outcome.stages.push_back(stage);
-    if (!shift_search || ls.extrinsics_only || ls.approach || !outcome.usable ||
-        outcome.cancelled) {
-      continue;  // (the approach stage: the stage before it searched)
-    }
+    if (!shift_search || ls.extrinsics_only || !outcome.usable || outcome.cancelled) continue;
     // The plate a whole pitch (or more) over: move it and run the stage again.
     PitchShiftResult shift = SearchPitchShifts(obs, cp.values(), options.plate, po, threads);
     ShiftSearchRecord record = RecordOf(shift, static_cast<int>(s));

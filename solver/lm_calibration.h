@@ -13,12 +13,7 @@
 //            every stage_profile_stride[k]-th profile, Huber loss (or none);
 //   final    the last blend stage: every profile, the configured residual form
 //            (final_stage_residual), Huber's loss (final_stage_loss) or, with
-//            final_stage_gated, the squares that the paper's gate (eq. 17) accepts at its start;
-//   approach (final_stage_approach; Huber's automatic scale, the detection form and more than
-//            max_stage_points points) the final stage's surface, form and loss on the
-//            subset of profiles the wide stages' cap allows, just before it: the final stage
-//            then starts within the subset's own spread of its optimum (~sqrt(stride) of its
-//            std), and its closing step (solver/closing_step.h) comes an iteration sooner.
+//            final_stage_gated, the squares that the paper's gate (eq. 17) accepts at its start.
 // Before the first stage that frees the intrinsics, a free parameter on a (nearly) null
 // direction is held at its start value for the rest of the plan (solver/gauge.h).
 // A stride is lowered (down to 1) where it would leave fewer than 4 profiles per parameter
@@ -115,9 +110,6 @@ struct LmStage {
   bool extrinsics_only = false;
   bool hold_hand_eye_rotation = false;  // the first coarse stage (the header's list)
   bool is_final = false;
-  // The final stage's loss and residual form on every profile_stride-th profile, just before
-  // it (the plan's "approach" stage, calibration_options.h final_stage_approach).
-  bool approach = false;
   ResidualForm form = ResidualForm::kHeight;
   double function_tolerance = 0.0;
 };

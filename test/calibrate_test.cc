@@ -48,34 +48,22 @@ std::vector<int> Strides(const std::vector<LmStage>& plan) {
 
 // The stages' strides by hand (solver/calibration_options.h): the configured 16 (blur), 16,
 // 4, 1 (blend), lowered to at most min(profiles / (4 x 24), N / min_stage_points) and, before
-// the final stage, raised to at least ceil(N / max_stage_points); the approach stage
-// (solver/lm_calibration.h) at that stride where it is 4 or more.
+// the final stage, raised to at least ceil(N / max_stage_points).
 TEST(PlanLmStagesTest, StridesFollowTheFloorsAndTheCap) {
   const CalibrationOptions options;
   // Full density: 6,390 profiles x 659 = 4,211,010 points; the cap 300,000 asks for 15 at
-  // least (4,211,010 / 15 = 280,734), the floors allow 66: the approach at 15.
-  const std::vector<LmStage> full = PlanLmStages(CountedObservations(6390, 659), options);
-  EXPECT_EQ(Strides(full), (std::vector<int>{16, 16, 15, 15, 1}));
-  ASSERT_EQ(full.size(), 5u);
-  EXPECT_TRUE(full[3].approach);
-  EXPECT_FALSE(full[3].is_final);
-  EXPECT_EQ(full[3].form, ResidualForm::kDetection);
-  EXPECT_EQ(full[3].surface.blend_mm, full[4].surface.blend_mm);
-  EXPECT_TRUE(full[4].is_final);
-  CalibrationOptions no_approach = options;
-  no_approach.lm.final_stage_approach = false;
-  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(6390, 659), no_approach)),
+  // least (4,211,010 / 15 = 280,734), the floors allow 66.
+  EXPECT_EQ(Strides(PlanLmStages(CountedObservations(6390, 659), options)),
             (std::vector<int>{16, 16, 15, 1}));
   // 53 profiles per scan (795, 523,905 points): the floor 795 / 96 = 8 lowers the 16s; the
-  // cap asks for 2 and leaves the 4 (no approach: 2 < 4).
+  // cap asks for 2 and leaves the 4.
   EXPECT_EQ(Strides(PlanLmStages(CountedObservations(795, 659), options)),
             (std::vector<int>{8, 8, 4, 1}));
   // A cap the floors do not allow: raised only as far as they let it (8), never the final.
   CalibrationOptions capped = options;
   capped.lm.max_stage_points = 1000;
-  // (The approach at 8: the cap's stride raised as far as the floors let it.)
   EXPECT_EQ(Strides(PlanLmStages(CountedObservations(795, 659), capped)),
-            (std::vector<int>{8, 8, 8, 8, 1}));
+            (std::vector<int>{8, 8, 8, 1}));
 }
 
 struct SimRun {

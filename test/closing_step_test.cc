@@ -57,7 +57,7 @@ TEST(ClosingStepTest, SlotsElsewhereOrUnsetOrSingularAreNoDecrement) {
 }
 
 // The rule (solver/closing_step.h): stop when the error expected after the step,
-// (lambda / lambda_prev) lambda, or lambda itself, is within tol / 2.
+// (lambda / lambda_prev) lambda, is within tol / 2, or lambda itself within tol.
 TEST(ClosingStepTest, StopRule) {
   double predicted = 0.0;
   // 0.4 after 10: rate 0.04, expected 0.016 <= 0.05.
@@ -66,13 +66,14 @@ TEST(ClosingStepTest, StopRule) {
   // 1 after 10: expected 0.1 > 0.05.
   EXPECT_FALSE(TakeClosingStep(1.0, 10.0, 0.1, &predicted));
   EXPECT_NEAR(predicted, 0.1, 1e-15);
-  // No rate yet: only a step already within tol / 2.
+  // No rate yet: only a step already within tol.
   EXPECT_FALSE(TakeClosingStep(0.4, 0.0, 0.1, &predicted));
-  EXPECT_TRUE(TakeClosingStep(0.04, 0.0, 0.1, &predicted));
-  EXPECT_NEAR(predicted, 0.04, 1e-15);
+  EXPECT_TRUE(TakeClosingStep(0.08, 0.0, 0.1, &predicted));
+  EXPECT_NEAR(predicted, 0.08, 1e-15);
   // A step that grew: the rate is capped at 1, the step itself counts.
   EXPECT_FALSE(TakeClosingStep(0.2, 0.1, 0.1, &predicted));
   EXPECT_NEAR(predicted, 0.2, 1e-15);
+  EXPECT_TRUE(TakeClosingStep(0.09, 0.05, 0.1, &predicted));
   // Off.
   EXPECT_FALSE(TakeClosingStep(1e-9, 1.0, 0.0, &predicted));
 }
