@@ -177,6 +177,7 @@ std::string CalibrationOptions::Check(bool require_free) const {
   }
   if (!(lm.function_tolerance > 0.0) || !(lm.parameter_tolerance > 0.0) ||
       !(lm.gradient_tolerance > 0.0) || !(lm.early_stage_function_tolerance > 0.0) ||
+      !(lm.stage_before_final_function_tolerance > 0.0) ||
       !(lm.coarse_stage_function_tolerance > 0.0)) {
     err << "solver tolerances must be > 0; ";
   }

@@ -136,6 +136,12 @@ struct LmOptions {
   double parameter_tolerance = 1e-10;
   double gradient_tolerance = 1e-14;
   double early_stage_function_tolerance = 1e-6;
+  // The blend stage just before the final one: it only brings the final stage near its
+  // optimum. 1e-4 of its cost at full density (280,734 points) is a step of a few of that
+  // stage's std, against the ~190 noise-only std between its optimum and the final stage's
+  // (another residual form and blend): the final stage took as many iterations from either,
+  // and the stage 2 iterations fewer (docs/benchmarks.md).
+  double stage_before_final_function_tolerance = 1e-4;
   double coarse_stage_function_tolerance = 1e-4;  // the blurred stages only find the basin
   // Ceres' linear solver (ceres::LinearSolverType names). DENSE_NORMAL_CHOLESKY measured
   // fastest here (docs/validation.md); CGNR needs no dense Jacobian (less memory).

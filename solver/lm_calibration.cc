@@ -291,6 +291,11 @@ std::vector<LmStage> PlanLmStages(const Observations& obs, const CalibrationOpti
     if (k + 1 < plan.size()) stride = std::max(stride, at_least);
     plan[k].profile_stride = static_cast<int>(std::max<size_t>(1, std::min(stride, most)));
   }
+  // The stage before the final one only brings the final stage near its optimum
+  // (calibration_options.h, stage_before_final_function_tolerance).
+  if (plan.size() >= 2 && !plan[plan.size() - 2].extrinsics_only) {
+    plan[plan.size() - 2].function_tolerance = lm.stage_before_final_function_tolerance;
+  }
   LmStage& last = plan.back();
   last.is_final = true;
   last.form = lm.final_stage_residual;
