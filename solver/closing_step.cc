@@ -7,20 +7,29 @@
 
 namespace lpcal {
 
+Eigen::MatrixXd UnpackGram(const std::vector<double>& packed, int k) {
+  Eigen::MatrixXd G(k, k);
+  for (int i = 0; i < k; ++i) {
+    for (int j = i; j < k; ++j) G(i, j) = G(j, i) = packed[PackedIndex(i, j, k)];
+  }
+  return G;
+}
+
 NewtonDecrement DecrementFromSlots(const GramSlots& slots, const ParamVector& values) {
   NewtonDecrement d;
   const int m = static_cast<int>(slots.columns.size());
   if (m == 0 || slots.blocks.empty()) return d;
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(m + 1, m + 1);
+  std::vector<double> sum(PackedSize(m + 1), 0.0);
   long points = 0;
   for (const BlockGram& b : slots.blocks) {  // in block order: the same sums on any thread count
-    if (!b.set || static_cast<int>(b.gram.size()) != (m + 1) * (m + 1)) return d;
+    if (!b.set || b.gram.size() != sum.size()) return d;
     for (int k = 0; k < kNumParams; ++k) {
       if (b.at[k] != values[k]) return d;
     }
-    G += Eigen::Map<const Eigen::MatrixXd>(b.gram.data(), m + 1, m + 1);
+    for (size_t e = 0; e < sum.size(); ++e) sum[e] += b.gram[e];
     points += b.points;
   }
+  const Eigen::MatrixXd G = UnpackGram(sum, m + 1);
   if (points <= m) return d;
   const Eigen::MatrixXd H = G.topLeftCorner(m, m);
   const Eigen::VectorXd g = G.col(m).head(m);

@@ -41,6 +41,7 @@
 #define LPCAL_SOLVER_CLOSING_STEP_H_
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <vector>
 
 #include "model/parameters.h"
@@ -52,8 +53,18 @@ struct BlockGram {
   bool set = false;
   int points = 0;              // the block's residuals (the profile's points)
   double at[kNumParams] = {};  // the parameters it was evaluated at (intrinsics, hand-eye, plate)
-  std::vector<double> gram;    // (m + 1) x (m + 1), symmetric
+  // (m + 1) x (m + 1), symmetric: its upper triangle by rows (PackedIndex), half the memory
+  // of the full matrix (63,900 blocks at ten times the full density: 97 MB, not 184)
+  std::vector<double> gram;
 };
+
+// Entry (i, j), i <= j, of a packed k x k upper triangle.
+inline size_t PackedIndex(int i, int j, int k) {
+  return static_cast<size_t>(i) * k - static_cast<size_t>(i) * (i - 1) / 2 + (j - i);
+}
+inline size_t PackedSize(int k) { return static_cast<size_t>(k) * (k + 1) / 2; }
+// The symmetric matrix of a packed triangle.
+Eigen::MatrixXd UnpackGram(const std::vector<double>& packed, int k);
 
 // The slots of one problem's blocks; `columns`: the m active columns in the blocks' order
 // (indices into the kNumParams parameters).

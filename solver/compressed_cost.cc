@@ -190,8 +190,11 @@ void CompressedCost::WriteSlot(double const* const* parameters, const double* re
     }
   }
   for (int i = 0; i < rows; ++i) a(i, m_) = residuals[i];
-  slot_->gram.resize(static_cast<size_t>(k) * k);
-  Eigen::Map<Eigen::MatrixXd>(slot_->gram.data(), k, k).noalias() = a.transpose() * a;
+  const Eigen::MatrixXd g = a.transpose() * a;
+  slot_->gram.resize(PackedSize(k));
+  for (int i = 0; i < k; ++i) {
+    for (int j = i; j < k; ++j) slot_->gram[PackedIndex(i, j, k)] = g(i, j);
+  }
   constexpr int kOffsets[3] = {kIntrinsicOffset, kHandEyeOffset, kPlateOffset};
   for (size_t b = 0; b < sizes.size() && b < 3; ++b) {
     for (int c = 0; c < sizes[b]; ++c) slot_->at[kOffsets[b] + c] = parameters[b][c];

@@ -237,7 +237,10 @@ struct CovarianceEstimate {
 // Empty: the slopes at the solution (DetectionScales).
 struct FinalStageRows {
   std::vector<float> roots;
-  std::vector<double> scales;
+  // In float too: 6e-8 of each weight, which moves the fit's gradient here by ~1e-4 of a
+  // noise-only std (RemainingStep) and the covariance by ~1e-7; 17 MB at full density
+  // instead of 34 (170 MB at ten times).
+  std::vector<float> scales;
   bool empty() const { return roots.empty(); }
 };
 

@@ -455,7 +455,8 @@ StageRecord SolveStage(const Observations& obs, const CalibrationOptions& option
       ls.profile_stride == 1) {
     outcome->final_rows.roots = cp->RootsKept();
     problem.reset();  // its costs point into the scales
-    outcome->final_rows.scales = cp->TakeScales();
+    const std::vector<double> scales = cp->TakeScales();
+    outcome->final_rows.scales.assign(scales.begin(), scales.end());
   } else if (ls.is_final) {
     outcome->final_rows = FinalStageRows();
   }

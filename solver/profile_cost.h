@@ -169,7 +169,10 @@ class ProfileCost : public ceres::CostFunction {
   const PointLoss loss_;
   const double* const scale_;
   // The roots kept (detection form; NaN: none) and the parameters they were found at.
-  mutable std::vector<double> root_v_, root_slope_;
+  // (The slopes in float: they enter only the Jacobian's factor s_i / e'_i, to 6e-8, where
+  // Newton's last iterate already leaves ~1e-7; 17 MB less at full density.)
+  mutable std::vector<double> root_v_;
+  mutable std::vector<float> root_slope_;
   mutable double root_parameters_[kNumIntrinsics + 2 * kPoseSize];
   mutable bool roots_kept_ = false;
 };

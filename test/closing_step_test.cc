@@ -21,13 +21,26 @@ GramSlots HandSlots(const ParamVector& at) {
     b.set = true;
     b.points = 5;
     for (int k = 0; k < kNumParams; ++k) b.at[k] = at[k];
-    b.gram.resize(9);
+    b.gram.resize(PackedSize(3));
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) b.gram[i + 3 * j] = row[i] * row[j];
+      for (int j = i; j < 3; ++j) b.gram[PackedIndex(i, j, 3)] = row[i] * row[j];
     }
     slots.blocks.push_back(b);
   }
   return slots;
+}
+
+TEST(ClosingStepTest, PackedTriangle) {
+  // 3 x 3 by rows: (0,0) (0,1) (0,2) (1,1) (1,2) (2,2).
+  EXPECT_EQ(PackedSize(3), 6u);
+  EXPECT_EQ(PackedIndex(0, 2, 3), 2u);
+  EXPECT_EQ(PackedIndex(1, 1, 3), 3u);
+  EXPECT_EQ(PackedIndex(1, 2, 3), 4u);
+  EXPECT_EQ(PackedIndex(2, 2, 3), 5u);
+  const Eigen::MatrixXd G = UnpackGram({1, 2, 3, 4, 5, 6}, 3);
+  EXPECT_EQ(G(2, 1), 5.0);
+  EXPECT_EQ(G(1, 2), 5.0);
+  EXPECT_EQ(G(2, 0), 3.0);
 }
 
 TEST(ClosingStepTest, DecrementByHand) {

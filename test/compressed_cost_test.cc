@@ -215,7 +215,7 @@ TEST(CompressedCost, SlotHoldsTheFullBlocksGramMatrix) {
   const std::vector<int> cols = cost.ActiveParams();
   const int m = static_cast<int>(cols.size());
   ASSERT_EQ(m, 6 + 12);
-  ASSERT_EQ(slot.gram.size(), static_cast<size_t>((m + 1) * (m + 1)));
+  ASSERT_EQ(slot.gram.size(), PackedSize(m + 1));
   std::vector<double> r(n), j0(n * kNumIntrinsics), j1(n * 6), j2(n * 6);
   double* jf[3] = {j0.data(), j1.data(), j2.data()};
   ASSERT_TRUE(full->Evaluate(params, r.data(), jf));
@@ -230,7 +230,7 @@ TEST(CompressedCost, SlotHoldsTheFullBlocksGramMatrix) {
     A(i, m) = r[i];
   }
   const Eigen::MatrixXd G = A.transpose() * A;
-  const Eigen::Map<const Eigen::MatrixXd> Gs(slot.gram.data(), m + 1, m + 1);
+  const Eigen::MatrixXd Gs = UnpackGram(slot.gram, m + 1);
   for (int a = 0; a <= m; ++a) {
     for (int b = 0; b <= m; ++b) {
       EXPECT_LE(std::abs(Gs(a, b) - G(a, b)), 1e-11 * std::sqrt(G(a, a) * G(b, b)) + 1e-300)

@@ -366,8 +366,9 @@ TEST(CovarianceTest, MatchesCeresCovariance) {
   // handed to both (the calibration's own covariance takes the final stage's, from its start:
   // FinalStageRows; here both sides take the same ones).
   std::vector<double> scales = cp.Slopes(surface);
+  for (double& s : scales) s = static_cast<float>(s);  // as FinalStageRows keeps them
   FinalStageRows rows;
-  rows.scales = scales;
+  rows.scales.assign(scales.begin(), scales.end());
   const InformationSums sums =
       AccumulateInformation(obs, r.values, o.plate, surface, PointLoss::Gated(r.gate_mm),
                             ResidualForm::kDetection, o.uncertainty, 0, &rows);
