@@ -125,8 +125,10 @@ struct LmOptions {
   double cauchy_scale_mm = 0.0;
   double cauchy_auto_factor = 2.385;
   int max_iterations_per_stage = 100;
-  // Relative cost change that ends the final stage. 1e-9 of the cost is, at 4 M points and the
-  // paper's noise, a parameter step of ~0.03 standard deviations: converged for any use.
+  // Relative cost change that ends the final stage (and the whole stage where the closing
+  // step is off). 1e-9 of the cost is, at 4 M points, a last step of sqrt(1e-9 N) ~ 0.06
+  // noise-only std, a candidate Ceres then discards: measured 0.02-0.05 std left
+  // (scripts/closing-check.py): converged for any use.
   double function_tolerance = 1e-9;
   // The final stage stops earlier, with a closing Gauss-Newton step, once the step left after
   // it is expected within this many of the parameters' noise-only std (Mahalanobis length;
