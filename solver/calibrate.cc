@@ -335,10 +335,11 @@ CalibrationResult Calibrate(const ScanSet& scans, const CalibrationOptions& requ
   const double tol = options.lm.final_step_tolerance_std;
   const bool closed =
       !result.stages.empty() && std::isfinite(result.stages.back().closing_step_std);
-  if (closed && !result.cancelled && result.covariance.computed &&
-      !(result.final_step_std <= tol)) {
+  if (closed && !result.cancelled && std::isfinite(result.final_step_std) &&
+      result.final_step_std > tol) {
     // The closing step's check (solver/closing_step.h): from where it landed, the final stage
-    // to Ceres' function tolerance.
+    // to Ceres' function tolerance. (Not measured: no uncertainty, or a parameter without a
+    // std; the closing step's own expectation then stands, in the stage's record.)
     CalibrationOptions again = options;
     again.values = result.values;
     again.lm.final_step_tolerance_std = 0.0;

@@ -181,8 +181,11 @@ std::string CalibrationOptions::Check(bool require_free) const {
       !(lm.coarse_stage_function_tolerance > 0.0)) {
     err << "solver tolerances must be > 0; ";
   }
-  if (!(lm.final_step_tolerance_std >= 0.0 && lm.final_step_tolerance_std < 1.0)) {
-    err << "solver.final_step_tolerance_std must be in [0, 1) (std; 0: off); ";
+  // Below 1e-3 the check at the solution could not resolve it (its floor ~1e-4 std:
+  // solver/covariance.h, FinalStageRows) and every fit would be solved twice.
+  if (!(lm.final_step_tolerance_std == 0.0 ||
+        (lm.final_step_tolerance_std >= 1e-3 && lm.final_step_tolerance_std < 1.0))) {
+    err << "solver.final_step_tolerance_std must be 0 (off) or in [0.001, 1) (std); ";
   }
   if (lm.threads < 0) err << "solver.threads must be >= 0; ";
   if (!(dev_max_mm > 0.0)) err << "dev_max_mm must be > 0; ";

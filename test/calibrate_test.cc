@@ -456,11 +456,15 @@ TEST(CalibrateTest, InvalidOptionsAreARefusedResult) {
   CalibrationOptions o;
   o.values[kF] = -1.0;
   o.lm.max_iterations_per_stage = 0;
+  o.lm.final_step_tolerance_std = 1e-4;  // below what the check at the solution resolves
   const CalibrationResult r = lpcal::Calibrate(sim.scans, o);
   EXPECT_TRUE(r.refused);
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(HasWarning(r, "invalid options: f must be > 0 mm (is -1)"));
   EXPECT_TRUE(HasWarning(r, "invalid options: solver.max_iterations_per_stage must be >= 1"));
+  EXPECT_TRUE(HasWarning(r,
+                         "invalid options: solver.final_step_tolerance_std must be 0 (off) or "
+                         "in [0.001, 1) (std)"));
   EXPECT_EQ(r.values, o.values);
   EXPECT_TRUE(r.stages.empty());
   EXPECT_TRUE(std::isnan(r.dev_mm));
