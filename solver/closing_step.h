@@ -5,9 +5,8 @@
 // points, a step of a few hundredths of a standard deviation, but what it means depends on
 // the number of points and the noise. The statistical measure of how far an iterate x is
 // from the least-squares optimum is the length of the Gauss-Newton step left there, in the
-// metric of the estimate's own covariance (Bates & Watts 1981, "A relative offset
-// orthogonality convergence criterion for nonlinear least squares", Technometrics 23: their
-// relative offset is this length over sqrt(p); 0.01 "will not materially affect inferences"):
+// metric of the estimate's own covariance (the relative offset criterion of Bates & Watts,
+// Technometrics 1981, is this length over sqrt(p) held below a small threshold):
 //   g = J~^T r~,  H = J~^T J~       (over the free columns, at x: the blocks Ceres factors)
 //   delta = -H^-1 g                 (the Gauss-Newton step from x)
 //   lambda = sqrt(delta^T H delta) / s = sqrt(g^T H^-1 g) / s,   s^2 = |r~|^2 / (N - m)
@@ -26,7 +25,7 @@
 //
 // Gauss-Newton converges linearly on this problem (the residuals' curvature, largest under a
 // robot's pose errors): lambda_k = rho lambda_(k-1), measured rho 0.004 (detection noise
-// only) to 0.07 (the paper preset's robot), docs/benchmarks.md. After iteration k the step
+// only) to 0.045-0.08 (the paper preset's robot), docs/benchmarks.md. After iteration k the step
 // left, taken without a further cost evaluation, leaves about rho lambda_k, rho estimated as
 // lambda_k / lambda_(k-1). The stage stops and takes that closing step when
 //   lambda_k <= tol   or   (lambda_k / lambda_(k-1)) lambda_k <= tol / 2
@@ -35,8 +34,9 @@
 // saves the last one or two iterations (a cost and a Jacobian evaluation each) that only
 // confirm the optimum. The step is checked where it lands: the uncertainty's pass at the
 // solution has g and H there (solver/covariance.h, with Huber's pulled points' constant pull
-// in g), and the lambda left at the solution is in the result; beyond tol the final stage is
-// solved again to Ceres' function tolerance (solver/calibrate.cc).
+// in g), and the lambda left at the solution is in the result; measured beyond tol, the final
+// stage is solved again to Ceres' function tolerance (solver/calibrate.cc). The check's own
+// floor is ~1e-4 std (the scales it takes in float, covariance.h FinalStageRows): tol >= 1e-3.
 #ifndef LPCAL_SOLVER_CLOSING_STEP_H_
 #define LPCAL_SOLVER_CLOSING_STEP_H_
 
