@@ -420,7 +420,9 @@ ScanSet Finish(ScansContent& sax, const std::string& name) {
   out.points = points;
   out.width = xz ? 0 : static_cast<int>(sax.width);
   out.pose_convention = ToString(convention);
-  out.height = static_cast<int>(sax.height);
+  // A sensor_xz file needs no image (docs/formats.md): one given is ignored whole, as the
+  // writer leaves it out (a height kept here was lost on the way back; found by fuzz_scans).
+  out.height = xz ? 0 : static_cast<int>(sax.height);
   std::set<std::string> ids;
   double max_position = 0.0, max_angle = 0.0;  // for CheckPoseUnits
   double max_xz = 0.0;                         // sensor_xz: for the metres check

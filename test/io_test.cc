@@ -86,6 +86,23 @@ TEST(ScansIoTest, OptionalFieldsAndExtraKeys) {
   EXPECT_EQ(s.height, 0);
 }
 
+// A sensor_xz file needs no image: one given is ignored whole (width and height 0), so the
+// set written back reads the same (fuzz_scans found a height kept and then lost).
+TEST(ScansIoTest, SensorXzIgnoresAnImageSection) {
+  const char* text = R"({"format": "lpcal-scans/1", "image": {"width": 3, "height": 480},
+      "points": "sensor_xz",
+      "scans": [{"id": "a", "poses": [[500,0,300,0,0,180]], "profiles": [[[-1.5, 2.25]]]}]})";
+  for (const ScanSet& s : {ParseScans(text, "mem"), ParseScansSax(text, "mem")}) {
+    EXPECT_EQ(s.width, 0);
+    EXPECT_EQ(s.height, 0);
+    std::ostringstream out;
+    WriteScans(s, out);
+    const ScanSet again = ParseScans(out.str(), "again");
+    EXPECT_EQ(again.width, s.width);
+    EXPECT_EQ(again.height, s.height);
+  }
+}
+
 // Each defect gives an InputError whose message names the place and the problem.
 struct Defect {
   const char* name;
