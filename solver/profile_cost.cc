@@ -106,8 +106,9 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
   if (j_intrinsics == nullptr && twist_rows == nullptr) {
     const Rigid3<double> plate_from_sensor =
         PlateFromSensor(flange_from_sensor, base_from_plate, base_from_flange_);
+    RootTrail trail;
     for (int i = 0; i < n_; ++i) {
-      const DetectionRow row = Row(intrinsics, trig, plate_from_sensor, i, reuse);
+      const DetectionRow row = Row(intrinsics, trig, plate_from_sensor, i, reuse, &trail);
       double dr_dd;
       if (row.rooted) {  // d_i = s_i (v_i - v^_i): the Newton remainder left out (the header)
         loss_.AtSlope(row.slope).Apply(row.offset, &residuals[i], &dr_dd);
@@ -168,8 +169,9 @@ bool ProfileCost::EvaluateRows(double const* const* parameters, double* residual
   double dps[3 * kNumCameraIntrinsics] = {};  // sensor_xz: zero
 
   using J2 = ceres::Jet<double, 2>;
+  RootTrail trail;
   for (int i = 0; i < n_; ++i) {
-    const DetectionRow row = Row(intrinsics, trig, Tv, i, reuse);
+    const DetectionRow row = Row(intrinsics, trig, Tv, i, reuse, &trail);
     double psv[3];
     if (x_) {  // dP_S/d(f .. dV) = 0 (dps)
       SensorPointFromXz(intrinsics, x_[i], row.v, psv);
@@ -235,7 +237,7 @@ bool ProfileCost::SameRootParameters(double const* const* parameters) const {
 
 ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const SensorTrig<double>& trig,
                                            const Rigid3<double>& plate_from_sensor, int i,
-                                           bool reuse) const {
+                                           bool reuse, RootTrail* trail) const {
   DetectionRow row;
   row.v = v_[i];
   if (scale_ == nullptr || x_ != nullptr || !std::isfinite(scale_[i])) return row;
@@ -245,7 +247,7 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
     root.v = root_v_[i];
     root.slope = root_slope_[i];
   } else {
-    root = RootFromKept(intrinsics, trig, plate_from_sensor, i);
+    root = RootFromKept(intrinsics, trig, plate_from_sensor, i, trail);
     root_v_[i] = root.found ? root.v : std::nan("");
     root_slope_[i] = root.slope;
   }
@@ -259,14 +261,33 @@ ProfileCost::DetectionRow ProfileCost::Row(const double* intrinsics, const Senso
 }
 
 ColumnRoot ProfileCost::RootFromKept(const double* intrinsics, const SensorTrig<double>& trig,
-                                     const Rigid3<double>& plate_from_sensor, int i) const {
-  const double start = roots_kept_ && std::isfinite(root_v_[i]) ? root_v_[i] : v_[i];
-  ColumnRoot root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor,
-                                   u_[i], v_[i], start);
-  if (!root.found && start != v_[i]) {  // the warm start lost it: from the detection
-    root =
-        FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u_[i], v_[i]);
+                                     const Rigid3<double>& plate_from_sensor, int i,
+                                     RootTrail* trail) const {
+  const double u = u_[i];
+  const double kept = roots_kept_ ? root_v_[i] : std::nan("");
+  const double fallback = std::isfinite(kept) ? kept : v_[i];
+  // The trail's start (the header): the columns u - 1, u - 2 (and u - 3) just before.
+  const RootTrail& t = *trail;
+  const bool two = t.count >= 2 && u - t.u[0] == 1.0 && t.u[0] - t.u[1] == 1.0;
+  const bool three = two && t.count == 3 && t.u[1] - t.u[2] == 1.0;
+  double start = fallback;
+  if (two && std::isfinite(kept) && std::isfinite(t.shift[0]) && std::isfinite(t.shift[1])) {
+    start = kept + 2.0 * t.shift[0] - t.shift[1];
+  } else if (three) {
+    start = 3.0 * t.v[0] - 3.0 * t.v[1] + t.v[2];
+  } else if (two) {
+    start = 2.0 * t.v[0] - t.v[1];
   }
+  ColumnRoot root =
+      FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i], start);
+  if (!root.found && start != fallback) {  // the trail's start lost it: the kept root's
+    root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i],
+                          fallback);
+  }
+  if (!root.found && fallback != v_[i]) {  // the warm start lost it: from the detection
+    root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i]);
+  }
+  if (root.found) trail->Push(u, root.v, root.v - kept);
   return root;
 }
 
@@ -300,6 +321,7 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
   // A detection-form cost keeps these roots (SameRootParameters records the parameters).
   const bool keep = scale_ != nullptr && x_ == nullptr;
   if (keep) SameRootParameters(parameters);
+  RootTrail trail;
   for (int i = 0; i < n_; ++i) {
     if (x_) {  // sensor_xz: de/dz = sz w^T R (0, 0, 1), w = (dRef/dX, dRef/dY, -1)
       double p[3];
@@ -312,7 +334,7 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
       continue;
     }
     // From the roots kept (a warm start, WarmStart), else from the detection.
-    const ColumnRoot root = RootFromKept(parameters[0], trig, plate_from_sensor, i);
+    const ColumnRoot root = RootFromKept(parameters[0], trig, plate_from_sensor, i, &trail);
     scales[i] = root.found ? root.slope : std::nan("");
     if (roots) roots[i] = root.found ? root.v : std::nan("");
     if (keep) {  // the roots at these parameters, for an evaluation at them (the header)

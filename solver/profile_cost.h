@@ -63,11 +63,30 @@
 // twice, its cost and then its Jacobian) they are reused as they are; at other parameters
 // Newton starts from them (model/column_root.h, warm start). So an object is not to be
 // evaluated from two threads at once (Ceres evaluates a block on one thread at a time).
+//
+// Newton's start. Along a profile the model's row v^(u) is smooth between groove edges (the
+// laser plane meets a flat or a wall in a straight line, which the lens bends only slightly),
+// and so is its shift between two parameter sets. Point i (column u) therefore starts, when
+// the points before it are the columns u - 1 and u - 2 and had roots in this evaluation:
+//   with its root kept (at other parameters): v_kept,i + 2 shift_(i-1) - shift_(i-2),
+//             shift = v^ - v_kept (the shift carried on linearly);
+//   without:  3 v^_(i-1) - 3 v^_(i-2) + v^_(i-3) (with u - 3 too), else 2 v^_(i-1) - v^_(i-2)
+// — else from its kept root, else from its detection. The start is usually within Newton's
+// tolerance of the root already, so one step (one evaluation of the chain) finds it, against
+// two from the kept root (~0.05 px away after an LM step) and three from the detection (the
+// noise, 0.1-0.8 px). Where the runs break (a groove edge between the columns) the start is
+// as far off as the kept root's or the detection's and Newton takes its two or three steps;
+// a start that loses the root falls back to the kept root, then the detection. The root is the
+// same whatever the start (the line meets the plate once: model/column_root.h), to Newton's
+// error. Measured over a full-density calibration (docs/benchmarks.md, "Newton's start"): the
+// chain's evaluations by all root searches 21.5 M -> 13.1 M (detection-only preset), 31.2 M
+// -> 17.4 M (paper), 97 % of the roots found in one step.
 #ifndef LPCAL_SOLVER_PROFILE_COST_H_
 #define LPCAL_SOLVER_PROFILE_COST_H_
 
 #include <ceres/cost_function.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -148,13 +167,27 @@ class ProfileCost : public ceres::CostFunction {
   // Residuals and, where not nullptr, J over the intrinsics and the twist form's G and T.
   bool EvaluateRows(double const* const* parameters, double* residuals, double* j_intrinsics,
                     double* twist_rows, double* twist_map) const;
+  // The last two roots found in one evaluation, in point order (the start of the next
+  // point's Newton: RootFromKept): [0] the latest; shift = v^ - the root kept there before
+  // (NaN: none kept).
+  struct RootTrail {
+    int count = 0;
+    double u[3] = {}, v[3] = {}, shift[3] = {};
+    void Push(double u_new, double v_new, double shift_new) {
+      for (int k = 2; k > 0; --k) u[k] = u[k - 1], v[k] = v[k - 1], shift[k] = shift[k - 1];
+      u[0] = u_new, v[0] = v_new, shift[0] = shift_new;
+      count = std::min(count + 1, 3);
+    }
+  };
   // `reuse`: the parameters are those of the roots kept (the header).
   DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
-                   const Rigid3<double>& plate_from_sensor, int i, bool reuse) const;
-  // Point i's root at other parameters than the kept roots': Newton from its kept root (a
-  // warm start), else, or if that start loses it, from the detection v_i.
+                   const Rigid3<double>& plate_from_sensor, int i, bool reuse,
+                   RootTrail* trail) const;
+  // Point i's root at other parameters than the kept roots', from the start of the header's
+  // "Newton's start" (the trail, its kept root or its detection); a start that loses the
+  // root falls back to the next. Pushes the root found onto `trail`.
   ColumnRoot RootFromKept(const double* intrinsics, const SensorTrig<double>& trig,
-                          const Rigid3<double>& plate_from_sensor, int i) const;
+                          const Rigid3<double>& plate_from_sensor, int i, RootTrail* trail) const;
   // Whether the roots kept are at `parameters`; keeps them as the roots' parameters from now.
   bool SameRootParameters(double const* const* parameters) const;
 

@@ -9,7 +9,9 @@
 #include <random>
 #include <vector>
 
+#include "model/column_root.h"
 #include "model/simulator.h"
+#include "model/transform_chain.h"
 #include "solver/point_residual.h"
 #include "test/small_simulation.h"
 
@@ -543,6 +545,69 @@ TEST(ProfileCostTest, KeptRootsGiveTheColdStartsResiduals) {
   for (size_t k = 0; k < j0.size(); ++k) EXPECT_NEAR(j0[k], c0[k], 2e-5 * (1e-3 + std::abs(c0[k])));
   for (size_t k = 0; k < j1.size(); ++k) EXPECT_NEAR(j1[k], c1[k], 2e-5 * (1e-3 + std::abs(c1[k])));
   for (size_t k = 0; k < j2.size(); ++k) EXPECT_NEAR(j2[k], c2[k], 2e-5 * (1e-3 + std::abs(c2[k])));
+}
+
+// Newton's start from the columns before a point (profile_cost.h, "Newton's start"): on a
+// profile of consecutive columns (with a gap of three, where the runs break), the roots of a
+// cold evaluation (no roots kept: the trail's rows extrapolated), of one after a step (the
+// kept roots' shifts carried on) and of one whose kept roots are partly missing (every fifth
+// NaN) are each point's own, found independently from its detection (FindColumnRoot from
+// v_i, model/column_root.h), at both blends. Tolerance: 1e-7 px, Newton's error after a last
+// step below kColumnRootTolerancePx, (e''/2e') 1e-8 px^2, with e''/e' up to ~10 per px inside
+// a blend band (measured worst 8.8e-10 px, at the 0.3 mm blend; 8e-11 at 0.005 mm); a start
+// that led Newton to another groove wall, or lost a root, differs by pixels or in found-ness.
+TEST(ProfileCostTest, TrailStartsFindEachPointsOwnRoot) {
+  Fixture fx(0.1, 1);
+  ASSERT_GT(fx.u.size(), 400u);
+  fx.u.erase(fx.u.begin() + 200, fx.u.begin() + 203);
+  fx.v.erase(fx.v.begin() + 200, fx.v.begin() + 203);
+  const int n = static_cast<int>(fx.u.size());
+  for (double blend : {0.3, 0.005}) {
+    const PlateSurface surface(blend);
+    ParamVector p = fx.params;
+    ParamVector q = p;  // a step: 0.05 mm, 0.01 deg and 1e-4 of f
+    q[kXSZ] += 0.05;
+    q[kRYBR] += 0.01;
+    q[kF] += 1e-4 * q[kF];
+    auto expect_own_roots = [&](const ParamVector& x, const std::vector<double>& roots,
+                                const char* what) {
+      const Rigid3<double> plate_from_sensor =
+          PlateFromSensor(x.data() + kHandEyeOffset, x.data() + kPlateOffset, fx.pose);
+      int found = 0;
+      double worst = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const ColumnRoot ref =
+            FindColumnRoot(fx.plate, surface, x.data(), plate_from_sensor, fx.u[i], fx.v[i]);
+        ASSERT_EQ(ref.found, std::isfinite(roots[i])) << what << " point " << i;
+        if (!ref.found) continue;
+        ++found;
+        worst = std::max(worst, std::abs(roots[i] - ref.v));
+      }
+      EXPECT_GT(found, n * 9 / 10) << what;
+      EXPECT_LE(worst, 1e-7) << what << ", blend " << blend;
+    };
+    const double* at[3] = {p.data(), p.data() + kHandEyeOffset, p.data() + kPlateOffset};
+    const double* at_q[3] = {q.data(), q.data() + kHandEyeOffset, q.data() + kPlateOffset};
+    std::vector<double> scales(n), roots(n);
+    const ProfileCost probe(fx.plate, fx.pose, fx.u.data(), fx.v.data(), n, surface);
+    probe.DetectionScales(at, scales.data(), roots.data());
+    expect_own_roots(p, roots, "cold");
+    const ProfileCost cost(fx.plate, fx.pose, fx.u.data(), fx.v.data(), n, surface,
+                           PointLoss::Squared(), scales.data());
+    std::vector<double> r(n);
+    ASSERT_TRUE(cost.Evaluate(at, r.data(), nullptr));
+    ASSERT_TRUE(cost.Evaluate(at_q, r.data(), nullptr));  // from the roots kept at p
+    cost.RootsKept(roots.data());
+    expect_own_roots(q, roots, "after a step");
+    std::vector<float> handed(n);
+    for (int i = 0; i < n; ++i) handed[i] = i % 5 == 0 ? NAN : static_cast<float>(roots[i]);
+    const ProfileCost partial(fx.plate, fx.pose, fx.u.data(), fx.v.data(), n, surface,
+                              PointLoss::Squared(), scales.data());
+    partial.WarmStart(handed.data());
+    std::vector<double> s2(n);
+    partial.DetectionScales(at, s2.data(), roots.data());
+    expect_own_roots(p, roots, "partly kept");
+  }
 }
 
 }  // namespace
