@@ -18,7 +18,8 @@
 // so the line never grazes the surface and e' stays ~0.4 mm/px.
 //
 // Warm start: Newton may start at a row `start` other than v0 (the root found at the last
-// parameters, solver/profile_cost.h: one step instead of two or three near the optimum); the
+// parameters, or one carried on from the columns before: solver/profile_cost.h, one step
+// instead of two or three); the
 // reach is still measured from the detection v0, so a warm start is held to the same window
 // as a cold one (the caller starts again from v0 when a warm start finds no root).
 //

@@ -278,8 +278,8 @@ ColumnRoot ProfileCost::RootFromKept(const double* intrinsics, const SensorTrig<
   } else if (two) {
     start = 2.0 * t.v[0] - t.v[1];
   }
-  ColumnRoot root =
-      FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i], start);
+  ColumnRoot root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u,
+                                   v_[i], start);
   if (!root.found && start != fallback) {  // the trail's start lost it: the kept root's
     root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i],
                           fallback);

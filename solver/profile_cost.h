@@ -76,10 +76,11 @@
 // two from the kept root (~0.05 px away after an LM step) and three from the detection (the
 // noise, 0.1-0.8 px). Where the runs break (a groove edge between the columns) the start is
 // as far off as the kept root's or the detection's and Newton takes its two or three steps;
-// a start that loses the root falls back to the kept root, then the detection. The root is the
-// same whatever the start (the line meets the plate once: model/column_root.h), to Newton's
-// error. Measured over a full-density calibration (docs/benchmarks.md, "Newton's start"): the
-// chain's evaluations by all root searches 21.5 M -> 13.1 M (detection-only preset), 31.2 M
+// a start that loses the root falls back to the kept root, then the detection. Where the
+// column's ray meets the plate once (on this set-up it does: model/column_root.h) the root
+// is the same whatever the start, to Newton's error. Measured over a full-density calibration
+// (docs/benchmarks.md, "Newton's start"): the chain's evaluations by all root searches 21.5 M
+// -> 13.1 M (detection-only preset), 31.2 M
 // -> 17.4 M (paper), 97 % of the roots found in one step.
 #ifndef LPCAL_SOLVER_PROFILE_COST_H_
 #define LPCAL_SOLVER_PROFILE_COST_H_
@@ -167,7 +168,7 @@ class ProfileCost : public ceres::CostFunction {
   // Residuals and, where not nullptr, J over the intrinsics and the twist form's G and T.
   bool EvaluateRows(double const* const* parameters, double* residuals, double* j_intrinsics,
                     double* twist_rows, double* twist_map) const;
-  // The last two roots found in one evaluation, in point order (the start of the next
+  // The last three roots found in one evaluation, in point order (the start of the next
   // point's Newton: RootFromKept): [0] the latest; shift = v^ - the root kept there before
   // (NaN: none kept).
   struct RootTrail {
