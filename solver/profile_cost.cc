@@ -333,7 +333,7 @@ void ProfileCost::DetectionScales(double const* const* parameters, double* scale
       scales[i] = parameters[0][kSZ] * (ref.v[0] * R[2] + ref.v[1] * R[5] - R[8]);
       continue;
     }
-    // From the roots kept (a warm start, WarmStart), else from the detection.
+    // Newton's start (the header): the columns before, the root kept (WarmStart), the detection.
     const ColumnRoot root = RootFromKept(parameters[0], trig, plate_from_sensor, i, &trail);
     scales[i] = root.found ? root.slope : std::nan("");
     if (roots) roots[i] = root.found ? root.v : std::nan("");
