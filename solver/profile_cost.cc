@@ -265,27 +265,17 @@ ColumnRoot ProfileCost::RootFromKept(const double* intrinsics, const SensorTrig<
                                      RootTrail* trail) const {
   const double u = u_[i];
   const double kept = roots_kept_ ? root_v_[i] : std::nan("");
-  const double fallback = std::isfinite(kept) ? kept : v_[i];
-  // The trail's start (the header): the columns u - 1, u - 2 (and u - 3) just before.
-  const RootTrail& t = *trail;
-  const bool two = t.count >= 2 && u - t.u[0] == 1.0 && t.u[0] - t.u[1] == 1.0;
-  const bool three = two && t.count == 3 && t.u[1] - t.u[2] == 1.0;
-  double start = fallback;
-  if (two && std::isfinite(kept) && std::isfinite(t.shift[0]) && std::isfinite(t.shift[1])) {
-    start = kept + 2.0 * t.shift[0] - t.shift[1];
-  } else if (three) {
-    start = 3.0 * t.v[0] - 3.0 * t.v[1] + t.v[2];
-  } else if (two) {
-    start = 2.0 * t.v[0] - t.v[1];
-  }
-  ColumnRoot root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u,
-                                   v_[i], start);
-  if (!root.found && start != fallback) {  // the trail's start lost it: the kept root's
+  // Newton's starts in turn (the header): the trail's, the kept root, the detection; a start
+  // that is none (NaN) or one tried already is skipped.
+  const double starts[3] = {trail->Start(u, kept), kept, v_[i]};
+  ColumnRoot root;
+  for (int k = 0; k < 3 && !root.found; ++k) {
+    const double start = starts[k];
+    if (!std::isfinite(start) || (k > 0 && start == starts[0]) || (k > 1 && start == starts[1])) {
+      continue;
+    }
     root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i],
-                          fallback);
-  }
-  if (!root.found && fallback != v_[i]) {  // the warm start lost it: from the detection
-    root = FindColumnRoot(plate_, table_, surface_, intrinsics, trig, plate_from_sensor, u, v_[i]);
+                          start);
   }
   if (root.found) trail->Push(u, root.v, root.v - kept);
   return root;

@@ -79,9 +79,9 @@
 // a start that loses the root falls back to the kept root, then the detection. Where the
 // column's ray meets the plate once (on this set-up it does: model/column_root.h) the root
 // is the same whatever the start, to Newton's error. Measured over a full-density calibration
-// (docs/benchmarks.md, "Newton's start"): the chain's evaluations by all root searches 21.5 M
-// -> 13.1 M (detection-only preset), 31.2 M
-// -> 17.4 M (paper), 97 % of the roots found in one step.
+// (docs/benchmarks.md, "Newton's start"): the chain's evaluations by all root searches
+// 21.5 M -> 13.1 M (detection-only preset), 31.2 M -> 17.4 M (paper), 97 % of the roots
+// found in one step.
 #ifndef LPCAL_SOLVER_PROFILE_COST_H_
 #define LPCAL_SOLVER_PROFILE_COST_H_
 
@@ -102,6 +102,31 @@
 #include "solver/types.h"
 
 namespace lpcal {
+
+// The last three roots found in one evaluation of a profile, in point order: Newton's start
+// for the next point (the header, "Newton's start"). [0] the latest; shift = v^ - the root
+// kept at that point before (NaN: none kept).
+struct RootTrail {
+  int count = 0;
+  double u[3] = {}, v[3] = {}, shift[3] = {};
+  void Push(double u_new, double v_new, double shift_new) {
+    for (int k = 2; k > 0; --k) u[k] = u[k - 1], v[k] = v[k - 1], shift[k] = shift[k - 1];
+    u[0] = u_new, v[0] = v_new, shift[0] = shift_new;
+    count = std::min(count + 1, 3);
+  }
+  // The start for column u (its kept root `kept`, NaN: none) from the columns u - 1, u - 2
+  // (and u - 3) just before: kept + 2 shift[0] - shift[1], else 3 v[0] - 3 v[1] + v[2], else
+  // 2 v[0] - v[1]; NaN if the trail does not reach u.
+  double Start(double u_col, double kept) const {
+    const bool two = count >= 2 && u_col - u[0] == 1.0 && u[0] - u[1] == 1.0;
+    if (!two) return std::nan("");
+    if (std::isfinite(kept) && std::isfinite(shift[0]) && std::isfinite(shift[1])) {
+      return kept + 2.0 * shift[0] - shift[1];
+    }
+    if (count == 3 && u[1] - u[2] == 1.0) return 3.0 * v[0] - 3.0 * v[1] + v[2];
+    return 2.0 * v[0] - v[1];
+  }
+};
 
 class ProfileCost : public ceres::CostFunction {
  public:
@@ -168,18 +193,6 @@ class ProfileCost : public ceres::CostFunction {
   // Residuals and, where not nullptr, J over the intrinsics and the twist form's G and T.
   bool EvaluateRows(double const* const* parameters, double* residuals, double* j_intrinsics,
                     double* twist_rows, double* twist_map) const;
-  // The last three roots found in one evaluation, in point order (the start of the next
-  // point's Newton: RootFromKept): [0] the latest; shift = v^ - the root kept there before
-  // (NaN: none kept).
-  struct RootTrail {
-    int count = 0;
-    double u[3] = {}, v[3] = {}, shift[3] = {};
-    void Push(double u_new, double v_new, double shift_new) {
-      for (int k = 2; k > 0; --k) u[k] = u[k - 1], v[k] = v[k - 1], shift[k] = shift[k - 1];
-      u[0] = u_new, v[0] = v_new, shift[0] = shift_new;
-      count = std::min(count + 1, 3);
-    }
-  };
   // `reuse`: the parameters are those of the roots kept (the header).
   DetectionRow Row(const double* intrinsics, const SensorTrig<double>& trig,
                    const Rigid3<double>& plate_from_sensor, int i, bool reuse,

@@ -610,5 +610,73 @@ TEST(ProfileCostTest, TrailStartsFindEachPointsOwnRoot) {
   }
 }
 
+// RootTrail::Start by hand: columns 10, 11, 12 with rows 100.0, 100.5, 101.2 (shifts 0.01,
+// 0.02, 0.04) give column 13 the shift carried on, kept + 2 (0.04) - 0.02 = kept + 0.06; with
+// no kept root the rows' quadratic extrapolation 3 (101.2) - 3 (100.5) + 100.0 = 102.1; with
+// two columns only the line 2 (101.2) - 100.5 = 101.9; nothing (NaN) for column 14 (a gap)
+// or after a gap in the trail itself.
+TEST(RootTrailTest, StartsByHand) {
+  RootTrail t;
+  EXPECT_TRUE(std::isnan(t.Start(10.0, 5.0)));
+  t.Push(10.0, 100.0, 0.01);
+  t.Push(11.0, 100.5, 0.02);
+  EXPECT_DOUBLE_EQ(t.Start(12.0, std::nan("")), 2 * 100.5 - 100.0);
+  t.Push(12.0, 101.2, 0.04);
+  EXPECT_DOUBLE_EQ(t.Start(13.0, 7.0), 7.0 + 0.06);
+  EXPECT_DOUBLE_EQ(t.Start(13.0, std::nan("")), 102.1);
+  EXPECT_TRUE(std::isnan(t.Start(14.0, 7.0)));
+  RootTrail gap;
+  gap.Push(10.0, 100.0, 0.01);
+  gap.Push(12.0, 101.2, 0.04);
+  gap.Push(13.0, 101.9, 0.05);
+  EXPECT_DOUBLE_EQ(gap.Start(14.0, std::nan("")), 2 * 101.9 - 101.2);  // 10 is not 11
+  gap.Push(14.0, 102.6, std::nan(""));
+  EXPECT_DOUBLE_EQ(gap.Start(15.0, 7.0), 3 * 102.6 - 3 * 101.9 + 101.2);  // a shift missing
+}
+
+// What the start's saving rests on: along this simulated profile of consecutive columns the
+// trail's start, built from the exact roots (FindColumnRoot from each detection) of the
+// columns before, lies within Newton's tolerance of the point's root for most points, so one
+// Newton step finds it — cold (the rows extrapolated) and after a step (the shifts carried
+// on). Measured 552 and 604 of the 657 points with a start (0.84, 0.92; this fixture's lens
+// distortion, k1 = 0.02, bends the rows more than the presets'); 0.6 leaves room, while the
+// kept root or the detection as the start gives none (measured 0 of 659 either way).
+TEST(RootTrailTest, StartsLieWithinNewtonsTolerance) {
+  const Fixture fx(0.1, 1);
+  const int n = static_cast<int>(fx.u.size());
+  const PlateSurface surface(0.005);
+  ParamVector p = fx.params, q = fx.params;
+  q[kXSZ] += 0.05;
+  q[kRYBR] += 0.01;
+  auto roots_at = [&](const ParamVector& x) {
+    const Rigid3<double> plate_from_sensor =
+        PlateFromSensor(x.data() + kHandEyeOffset, x.data() + kPlateOffset, fx.pose);
+    std::vector<double> v(n);
+    for (int i = 0; i < n; ++i) {
+      const ColumnRoot r =
+          FindColumnRoot(fx.plate, surface, x.data(), plate_from_sensor, fx.u[i], fx.v[i]);
+      v[i] = r.found ? r.v : std::nan("");
+    }
+    return v;
+  };
+  const std::vector<double> at_p = roots_at(p), at_q = roots_at(q);
+  for (const bool step : {false, true}) {
+    RootTrail t;
+    int started = 0, within = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(at_q[i]) || !std::isfinite(at_p[i])) continue;
+      const double kept = step ? at_p[i] : std::nan("");
+      const double start = t.Start(fx.u[i], kept);
+      if (std::isfinite(start)) {
+        ++started;
+        within += std::abs(start - at_q[i]) < kColumnRootTolerancePx;
+      }
+      t.Push(fx.u[i], at_q[i], at_q[i] - kept);
+    }
+    ASSERT_GT(started, n * 9 / 10);
+    EXPECT_GT(within, 0.6 * started) << (step ? "after a step" : "cold");
+  }
+}
+
 }  // namespace
 }  // namespace lpcal
